@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: MIT
+// Vector table (ARMv7-M: 16 system entries, then device IRQs; the MPS2 AN385/AN386 FPGA
+// images have 32 IRQs). Unused interrupts go to Default_Handler, which reports and exits.
+#include <cstdint>
+
+extern "C" {
+extern uint32_t __stack_top;
+void Reset_Handler();
+void Fault_Handler();
+void SysTick_Handler();
+void Default_Handler() { Fault_Handler(); }
+}
+
+namespace {
+using Vector = void (*)();
+constexpr int kIrqCount = 32;
+}  // namespace
+
+extern "C" __attribute__((section(".isr_vector"), used)) const Vector g_vectors[16 + kIrqCount] = {
+    reinterpret_cast<Vector>(&__stack_top),
+    Reset_Handler,
+    Fault_Handler,  // NMI
+    Fault_Handler,  // HardFault
+    Fault_Handler,  // MemManage
+    Fault_Handler,  // BusFault
+    Fault_Handler,  // UsageFault
+    nullptr, nullptr, nullptr, nullptr,
+    Default_Handler,  // SVCall
+    Default_Handler,  // DebugMonitor
+    nullptr,
+    Default_Handler,  // PendSV
+    SysTick_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler,
+};

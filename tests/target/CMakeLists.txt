@@ -1,0 +1,46 @@
+# SPDX-License-Identifier: MIT
+# Target tests: Cortex-M images run under qemu-system-arm through CMAKE_CROSSCOMPILING_EMULATOR
+# (toolchain/qemu-run.sh). Pass/fail is the guest's exit status only: never add a
+# PASS_REGULAR_EXPRESSION (it would override the exit status).
+set(expect_status ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
+
+# Board support: reset, .data/.bss, SysTick time base, console, stack reserve.
+felis_add_image(target_boot SOURCES boot_test.cpp)
+add_test(NAME target.boot COMMAND target_boot)
+
+# Harness self-tests: a non-zero status and a fault really come back as that status.
+felis_add_image(target_exit_status SOURCES exit_status.cpp)
+add_test(NAME target.harness.exit_status_propagates
+         COMMAND ${CMAKE_COMMAND} -DEXPECT=3
+                 "-DCMD=${CMAKE_CROSSCOMPILING_EMULATOR};$<TARGET_FILE:target_exit_status>"
+                 -P ${expect_status})
+felis_add_image(target_div0_trap SOURCES div0_trap.cpp)
+add_test(NAME target.harness.div0_faults
+         COMMAND ${CMAKE_COMMAND} -DEXPECT=99 "-DOUTPUT_MATCH=FAULT: exception 6 "
+                 "-DCMD=${CMAKE_CROSSCOMPILING_EMULATOR};$<TARGET_FILE:target_div0_trap>"
+                 -P ${expect_status})
+
+# Gate self-tests: deliberately bad images, linked WITHOUT the POST_BUILD gate (they would fail
+# the build), that the gate script must reject.
+add_executable(target_bad_alloc bad_alloc.cpp)
+target_link_libraries(target_bad_alloc PRIVATE felis_cortexm felis_cortexm_console_semihost)
+# (The real images do not even link an allocation: without libnosys, operator new's abort path
+# has no _exit/_kill/_sbrk. nosys.specs and a local _sbrk make this one link, to test the gate.)
+target_link_options(target_bad_alloc PRIVATE -T${FELIS_TOOLCHAIN_DIR}/ld/${FELIS_BOARD}.ld
+                    -L${FELIS_TOOLCHAIN_DIR}/ld --specs=nosys.specs)
+set_target_properties(target_bad_alloc PROPERTIES SUFFIX .elf)
+add_test(NAME target.gate.rejects_allocation
+         COMMAND ${CMAKE_COMMAND} -DEXPECT=1 "-DOUTPUT_MATCH=_Znwj"
+                 "-DCMD=sh;${FELIS_TOOLCHAIN_DIR}/check_image.sh;$<TARGET_FILE:target_bad_alloc>"
+                 -P ${expect_status})
+if(NOT FELIS_BOARD_HAS_FPU)
+  add_executable(target_bad_float bad_float.cpp)
+  target_link_libraries(target_bad_float PRIVATE felis_cortexm felis_cortexm_console_semihost)
+  target_link_options(target_bad_float PRIVATE -T${FELIS_TOOLCHAIN_DIR}/ld/${FELIS_BOARD}.ld
+                      -L${FELIS_TOOLCHAIN_DIR}/ld)
+  set_target_properties(target_bad_float PROPERTIES SUFFIX .elf)
+  add_test(NAME target.gate.rejects_float_helpers
+           COMMAND ${CMAKE_COMMAND} -DEXPECT=1 "-DOUTPUT_MATCH=__aeabi_fmul"
+                   "-DCMD=sh;${FELIS_TOOLCHAIN_DIR}/check_image.sh;--no-float;$<TARGET_FILE:target_bad_float>"
+                   -P ${expect_status})
+endif()

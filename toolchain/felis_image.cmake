@@ -1,0 +1,53 @@
+# SPDX-License-Identifier: MIT
+# felis_add_image(<name> CONSOLE semihost|uart SOURCES <src>... [LIBS <lib>...])
+#
+# Adds a Cortex-M executable <name>.elf in bin/ linked with the board support
+# (felis_cortexm), one console backend and LIBS, using the board's linker script. POST_BUILD
+# it runs the gates that fail the BUILD (toolchain/check_image.sh: no allocation/exception
+# symbols; no float helpers on an FPU-less board) and prints the size/stack report
+# (toolchain/size_report.py, which also fails the build if the worst-case stack exceeds the
+# reserved stack). Figures land in bin/<name>.size.json for the benchmark script.
+include_guard(GLOBAL)
+
+function(felis_add_image name)
+  cmake_parse_arguments(ARG "" "CONSOLE" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_CONSOLE)
+    set(ARG_CONSOLE semihost)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  set(ld_script ${FELIS_TOOLCHAIN_DIR}/ld/${FELIS_BOARD}.ld)
+  target_link_libraries(${name} PRIVATE felis_cortexm felis_cortexm_console_${ARG_CONSOLE}
+                        ${ARG_LIBS} felis_warnings)
+  target_link_options(${name} PRIVATE -T${ld_script} -L${FELIS_TOOLCHAIN_DIR}/ld
+                      -Wl,-Map=$<TARGET_FILE_DIR:${name}>/${name}.map)
+  set_target_properties(${name} PROPERTIES SUFFIX .elf
+                        LINK_DEPENDS "${ld_script};${FELIS_TOOLCHAIN_DIR}/ld/sections.ld")
+
+  # Objects whose -fcallgraph-info output feeds the stack analysis: the image's own and those
+  # of every object/static library it links.
+  set(objects $<TARGET_OBJECTS:${name}> $<TARGET_OBJECTS:felis_cortexm>
+              $<TARGET_OBJECTS:felis_cortexm_console_${ARG_CONSOLE}>)
+  foreach(lib ${ARG_LIBS})
+    if(TARGET ${lib})
+      get_target_property(type ${lib} TYPE)
+      if(type STREQUAL "STATIC_LIBRARY" OR type STREQUAL "OBJECT_LIBRARY")
+        list(APPEND objects $<TARGET_OBJECTS:${lib}>)
+      endif()
+    endif()
+  endforeach()
+  set(gate_args)
+  if(NOT FELIS_BOARD_HAS_FPU)
+    set(gate_args --no-float)
+  endif()
+  set(report_args)
+  if(FELIS_BOARD_HAS_FPU)
+    set(report_args --fpu)
+  endif()
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND sh ${FELIS_TOOLCHAIN_DIR}/check_image.sh ${gate_args} $<TARGET_FILE:${name}>
+    COMMAND ${Python3_EXECUTABLE} ${FELIS_TOOLCHAIN_DIR}/size_report.py
+            --elf $<TARGET_FILE:${name}> ${report_args}
+            --json $<TARGET_FILE_DIR:${name}>/${name}.size.json --objects ${objects}
+    COMMAND_EXPAND_LISTS
+    VERBATIM)
+endfunction()
