@@ -1,0 +1,21 @@
+# SPDX-License-Identifier: MIT
+# The Bullet plant (double precision) and its drivers.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET64 REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json REQUIRED)
+
+add_library(felis_sim STATIC
+  src/robot_params.cpp
+  src/robot_model.cpp
+  src/posture.cpp
+  src/servo_model.cpp
+  src/imu_model.cpp
+  src/plant.cpp
+  src/open_loop.cpp
+  src/trace.cpp)
+target_include_directories(felis_sim PUBLIC include)
+target_compile_definitions(felis_sim PRIVATE FELIS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(felis_sim
+  PUBLIC Eigen3::Eigen felis_hal
+  PRIVATE PkgConfig::BULLET64 nlohmann_json::nlohmann_json felis_warnings)

@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: MIT
+// felis: train, evaluate and fly the falling-cat robot. `felis --help` lists the commands.
+#include <cstdio>
+#include <exception>
+#include <map>
+
+#include "commands.hpp"
+#include "felis/sim/robot_params.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "felis: a cat-inspired robot that rights itself in free fall (Bullet plant, "
+      "fixed-point firmware, Sarsa)"};
+  app.require_subcommand(1);
+  felis::tools::CommonOptions common;
+  common.robot_params_path = felis::sim::DefaultRobotParamsPath();
+  app.add_option("--robot", common.robot_params_path, "robot parameter file (JSON)")
+      ->capture_default_str();
+
+  std::map<CLI::App*, felis::tools::Runner> runners;
+  auto add = [&](CLI::App* sub, felis::tools::Runner run) { runners[sub] = std::move(run); };
+  CLI::App* drop = app.add_subcommand("drop", "drop the robot once and print the landing");
+  add(drop, felis::tools::AddDropCommand(*drop, common));
+  CLI::App* params =
+      app.add_subcommand("params", "print the robot parameter schema or check a file");
+  add(params, felis::tools::AddParamsCommand(*params, common));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    for (auto& [sub, run] : runners) {
+      if (sub->parsed()) return run();
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "felis: error: %s\n", e.what());
+    return 1;
+  }
+  return 1;
+}
