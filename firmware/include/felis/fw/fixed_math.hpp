@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: MIT
+// Integer square root, inverse square root, atan2 and sin/cos for the fixed-point core.
+// atan2 and sin/cos are CORDIC (Volder 1959; Walther 1971) on 32-bit integers with a table
+// of atan(2^-i) in binary-angle units. Error bounds (checked against double precision over
+// the whole domain by tests/firmware/fixed_math_test.cpp):
+//   Isqrt64:      exact floor(sqrt(x)).
+//   Sqrt<F>:      within 1 LSB of sqrt.
+//   InvSqrtRaw:   within 1 LSB + 2^-29 relative of 1/sqrt (saturated at INT32_MAX).
+//   Atan2:        within kAtan2MaxErrorLsb binary-angle LSB (2^-32 turn) of atan2.
+//   SinCos:       within kSinCosMaxErrorLsb Q30 LSB of sin and cos.
+#ifndef FELIS_FW_FIXED_MATH_HPP_
+#define FELIS_FW_FIXED_MATH_HPP_
+
+#include <cstdint>
+
+#include "felis/fw/angle.hpp"
+#include "felis/fw/fixed.hpp"
+
+namespace felis::fw {
+
+inline constexpr int64_t kAtan2MaxErrorLsb = 128;  // 128 / 2^32 turn = 1.1e-5 deg
+inline constexpr int64_t kSinCosMaxErrorLsb = 32;  // 32 / 2^30 = 3.0e-8
+
+// floor(sqrt(x)), exact, for all x.
+uint32_t Isqrt64(uint64_t x);
+
+// sqrt(x) of a Q<F> value (negative input gives 0), rounded to nearest.
+template <int F>
+Q<F> Sqrt(Q<F> x) {
+  if (x.raw() <= 0) return Q<F>::FromRaw(0);
+  const uint64_t scaled = static_cast<uint64_t>(x.raw()) << F;  // (raw/2^F) * 2^(2F)
+  const uint32_t r = Isqrt64(scaled);
+  // Round: r or r + 1, whichever square is nearer (compare with (r + 0.5)^2).
+  const uint64_t mid = uint64_t{r} * r + r;  // (r + 0.5)^2 - 0.25
+  const uint32_t rounded = scaled > mid ? r + 1 : r;
+  return Q<F>::FromRaw(static_cast<int32_t>(rounded > uint32_t{kQMax} ? uint32_t{kQMax} : rounded));
+}
+
+// 1 / sqrt(x / 2^frac_in) as a raw value with frac_out fraction bits, rounded, saturated to
+// INT32_MAX (also for x == 0: never a division by zero).
+int32_t InvSqrtRaw(uint64_t x, int frac_in, int frac_out);
+
+template <int F>
+Q<F> InvSqrt(Q<F> x) {
+  if (x.raw() <= 0) return Q<F>::Max();
+  return Q<F>::FromRaw(InvSqrtRaw(static_cast<uint64_t>(x.raw()), F, F));
+}
+
+// The angle of the vector (x, y), any common scale; (0, 0) gives 0.
+BinaryAngle Atan2(int32_t y, int32_t x);
+
+struct SinCosQ30 {
+  Q30 sin;
+  Q30 cos;
+};
+SinCosQ30 SinCos(BinaryAngle a);
+
+// Scale the integer vector v (any common scale) to unit length in Q30. Returns false for
+// the zero vector (out set to zero).
+bool Normalize3(const int32_t v[3], Q30 out[3]);
+
+}  // namespace felis::fw
+
+#endif  // FELIS_FW_FIXED_MATH_HPP_

@@ -1,0 +1,189 @@
+// SPDX-License-Identifier: MIT
+#include "felis/fw/controller.hpp"
+
+#include "felis/fw/robot_constants.hpp"
+
+namespace felis::fw {
+namespace {
+
+uint32_t SqCounts(int64_t counts) {
+  return static_cast<uint32_t>(counts * counts);
+}
+
+// Wrap-safe "a is later than b by more than limit" on a 32-bit microsecond clock.
+bool OlderThan(uint32_t now, uint32_t then, uint32_t limit) {
+  const uint32_t age = now - then;
+  return age < 0x80000000u && age > limit;  // a timestamp from the "future" is not stale
+}
+
+}  // namespace
+
+ControllerConfig DefaultControllerConfig() {
+  ControllerConfig c;
+  c.estimator = DefaultEstimatorConfig();
+  c.pd.kp_rad_s_per_ba_q48 = robot::kKpRadSPerBaQ48;
+  c.pd.kd_q32 = robot::kKdQ32;
+  c.pd.limit_rad_s = Q16::FromRaw(robot::kServoSpeedLimitRadSQ16);
+  c.imu_period_us = robot::kImuPeriodUs;
+  c.servo_period_ticks = robot::kServoPeriodTicks;
+  c.policy_period_ticks = robot::kPolicyPeriodTicks;
+  c.imu_timeout_us = 10 * robot::kImuPeriodUs;  // 10 samples missed in a row
+  c.servo_timeout_us = robot::kServoCommandTimeoutUs;
+  c.max_fall_us = robot::kMaxFallUs;
+  // Free fall: |a| < 0.3 local g for 3 samples (3 ms at 1 kHz). The held IMU reads 1 local
+  // g; at release it drops to the noise floor (~2 counts) within a sample.
+  c.freefall_max_sq = SqCounts(robot::kLocalGravityCounts * 3 / 10);
+  c.freefall_samples = 3;
+  // Impact: |a| > 3 g (standard g, whatever the local gravity), after 20 ms of flight.
+  // While the cat flails, the IMU 5-9 cm from the centre of mass sees centripetal terms of
+  // up to ~1 g; ground contact saturates the +-16 g sensor.
+  c.impact_min_sq = SqCounts(3 * int64_t{robot::kAccelCountsPerG});
+  c.impact_blank_ticks = 20;
+  const int neutral_level = robot::kNumActionLevels / 2;
+  for (BinaryAngle& n : c.neutral)
+    n = BinaryAngle::FromSigned(robot::kActionLevelsBa[neutral_level]);
+  return c;
+}
+
+Controller::Controller(const ControllerConfig& config) : cfg_(config), est_(config.estimator) {}
+
+QTableError Controller::Start(const uint8_t* table, size_t size) {
+  *this = Controller(cfg_);
+  const QTableError err = ParseQTable(table, size, &table_);
+  if (err != QTableError::kOk) return err;  // stays in fault with kBadTable
+  phase_ = Phase::kHeld;
+  flags_ = 0;
+  for (int i = 0; i < kNumServos; ++i) target_[i] = cfg_.neutral[i];
+  return err;
+}
+
+FeatureVector Controller::Features(const Posture& p) const {
+  FeatureVector f;
+  f.Set(Feature::kPsi, p.psi.Signed());
+  f.Set(Feature::kTheta, p.theta.Signed());
+  f.Set(Feature::kJoint1, fb_[0].angle.Signed());
+  f.Set(Feature::kJoint2, fb_[1].angle.Signed());
+  const Q20* w = est_.rate_rad_s();
+  f.Set(Feature::kRollRate, w[0].Convert<16>().raw());
+  f.Set(Feature::kPitchRate, w[1].Convert<16>().raw());
+  f.Set(Feature::kYawRate, w[2].Convert<16>().raw());
+  f.Set(Feature::kJoint1Rate, fb_[0].velocity_rad_s.raw());
+  f.Set(Feature::kJoint2Rate, fb_[1].velocity_rad_s.raw());
+  return f;
+}
+
+void Controller::UpdatePhase(const AccelInfo& a) {
+  if (phase_ == Phase::kHeld) {
+    freefall_run_ = a.norm_sq < cfg_.freefall_max_sq
+                        ? static_cast<uint16_t>(freefall_run_ < 0xFFFF ? freefall_run_ + 1 : 0xFFFF)
+                        : 0;
+    if (freefall_run_ >= cfg_.freefall_samples && est_.initialized()) {
+      phase_ = Phase::kFalling;
+      phase_tick_ = 0;
+      release_tick_ = tick_;
+    }
+  } else if (phase_ == Phase::kFalling) {
+    const bool impact =
+        phase_tick_ >= cfg_.impact_blank_ticks && (a.norm_sq > cfg_.impact_min_sq || a.saturated);
+    const bool timeout = uint64_t{phase_tick_} * cfg_.imu_period_us >= cfg_.max_fall_us;
+    if (impact || timeout) {
+      phase_ = Phase::kLanded;
+      phase_tick_ = 0;
+      impact_tick_ = tick_;
+    }
+  }
+}
+
+void Controller::Policy(const Posture& p) {
+  state_index_ = StateIndex(table_.space, Features(p));
+  action_ = ArgmaxAction(table_, state_index_);
+  for (int i = 0; i < kNumServos; ++i) target_[i] = ActionTarget(table_, action_, i);
+}
+
+void Controller::SafeOutputs(TickOutputs* out) const {
+  out->servo_update = true;
+  for (int i = 0; i < kNumServos; ++i) {
+    out->cmd[i].velocity_rad_s = Q16::FromRaw(0);
+    out->cmd[i].target = target_[i];
+    out->cmd[i].enabled = false;
+  }
+}
+
+TickOutputs Controller::Step(const TickInputs& in) {
+  TickOutputs out;
+  if (!have_time_) {  // the staleness clocks start at the first tick (grace period)
+    have_time_ = true;
+    last_imu_us_ = in.now_us;
+    for (uint32_t& t : last_servo_us_) t = in.now_us;
+  }
+  flags_ &= flags::kFaultMask;  // warnings are per tick, faults latch
+  if (in.imu_fresh && phase_ != Phase::kFault) {
+    uint32_t periods = 1;
+    if (have_imu_) {
+      const uint32_t dt_us = in.imu.timestamp_us - last_imu_us_;
+      periods = (dt_us + cfg_.imu_period_us / 2) / cfg_.imu_period_us;
+    }
+    have_imu_ = true;
+    last_imu_us_ = in.imu.timestamp_us;
+    const AccelInfo a = Summarize(in.imu);
+    est_.Update(in.imu, a, periods, phase_ == Phase::kHeld || phase_ == Phase::kLanded);
+    if (est_.gyro_saturated()) flags_ |= flags::kGyroSaturated;
+    if (a.saturated) flags_ |= flags::kAccelSaturated;
+    if (!est_.accel_used()) flags_ |= flags::kAccelGated;
+    UpdatePhase(a);
+  }
+  if (est_.bias_calibrated()) flags_ |= flags::kBiasCalibrated;
+  for (int i = 0; i < kNumServos; ++i) {
+    if (in.servo_fresh[i]) {
+      fb_[i] = in.servo[i];
+      last_servo_us_[i] = in.servo[i].timestamp_us;
+    }
+    if (phase_ != Phase::kFault && OlderThan(in.now_us, last_servo_us_[i], cfg_.servo_timeout_us)) {
+      flags_ |= flags::kServoStale;
+    }
+  }
+  if (phase_ != Phase::kFault && OlderThan(in.now_us, last_imu_us_, cfg_.imu_timeout_us)) {
+    flags_ |= flags::kImuStale;
+  }
+  if ((flags_ & flags::kFaultMask) != 0) phase_ = Phase::kFault;
+
+  const Posture posture = PostureFromQuat(est_.attitude());
+  if (phase_ == Phase::kFault) {
+    SafeOutputs(&out);
+  } else {
+    if (phase_ == Phase::kFalling && phase_tick_ % cfg_.policy_period_ticks == 0) {
+      Policy(posture);
+    }
+    const uint32_t servo_clock = phase_ == Phase::kHeld ? tick_ : phase_tick_;
+    if (servo_clock % cfg_.servo_period_ticks == 0) {
+      for (int i = 0; i < kNumServos; ++i) {
+        cmd_[i].target = target_[i];
+        cmd_[i].velocity_rad_s =
+            PdCommand(cfg_.pd, target_[i], fb_[i].angle, fb_[i].velocity_rad_s);
+        cmd_[i].enabled = true;
+      }
+      out.servo_update = true;
+    }
+    for (int i = 0; i < kNumServos; ++i) out.cmd[i] = cmd_[i];
+  }
+
+  Telemetry& t = out.telemetry;
+  t.tick = tick_;
+  t.time_us = in.now_us;
+  t.phase = phase_;
+  t.action = static_cast<uint8_t>(action_);
+  t.flags = flags_;
+  t.state_index = state_index_;
+  t.psi = posture.psi;
+  t.theta = posture.theta;
+  const Quat& q = est_.attitude();
+  t.quat[0] = q.w;
+  t.quat[1] = q.x;
+  t.quat[2] = q.y;
+  t.quat[3] = q.z;
+  ++tick_;
+  if (phase_ != Phase::kFault && phase_tick_ < 0xFFFFFFFFu) ++phase_tick_;
+  return out;
+}
+
+}  // namespace felis::fw
