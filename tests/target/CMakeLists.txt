@@ -44,3 +44,6 @@ if(NOT FELIS_BOARD_HAS_FPU)
                    "-DCMD=sh;${FELIS_TOOLCHAIN_DIR}/check_image.sh;--no-float;$<TARGET_FILE:target_bad_float>"
                    -P ${expect_status})
 endif()
+
+# Benchmark support lives with the benchmarks (tests/bench/target) but builds in cross trees.
+add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../bench/target ${CMAKE_CURRENT_BINARY_DIR}/bench)

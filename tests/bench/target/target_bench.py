@@ -1,0 +1,139 @@
+# SPDX-License-Identifier: MIT
+"""Target benchmark: flash, RAM, max stack and exact instruction counts per controller tick
+on the emulated Cortex-M4F and Cortex-M3 (QEMU has no cycle counter; a TCG plugin counts
+executed guest instructions, tests/bench/target/insncount.c, built here with the host cc).
+
+  python3 tests/bench/target/target_bench.py [--presets cortex-m4 cortex-m3] [--no-build]
+  python3 tests/bench/target/target_bench.py --selftest --build-dir build/cortex-m4
+
+Per preset it (re)builds the tree (cmake --preset P; cmake --build --preset P), reads the
+size/stack report of felis-fw.elf (bin/felis-fw.size.json, written POST_BUILD by
+toolchain/size_report.py) and runs the golden-vector replay image (a recorded fall through
+Controller::Step, the same run ctest checks bit for bit) with the plugin. Each Step() is
+bracketed by marker calls and tagged held / falling (no policy decision) / policy / landed;
+the markers' own overhead (an empty region) is subtracted, so the figures are the
+instructions of Step() itself, callees included.
+--selftest only checks the plugin: a 100-NOP region must count exactly 100 (ctest smoke run).
+"""
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
+QEMU_RUN = os.path.join(ROOT, "toolchain", "qemu-run.sh")
+MACHINES = {"mps2-an386": "cortex-m4", "mps2-an385": "cortex-m3"}
+KINDS = ("calib", "held", "falling", "policy", "landed", "nop100")
+AIM_TICK = 1000    # instructions, 1 kHz tick averaged over a fall
+AIM_POLICY = 2000  # instructions, policy tick
+
+
+def build_plugin(out_dir):
+    src = os.path.join(HERE, "insncount.c")
+    lib = os.path.join(out_dir, "libfelis_insncount.so")
+    if not os.path.exists(lib) or os.path.getmtime(lib) < os.path.getmtime(src):
+        os.makedirs(out_dir, exist_ok=True)
+        cc = os.environ.get("CC", "cc")
+        subprocess.run([cc, "-O2", "-Wall", "-Wextra", "-Werror", "-shared", "-fPIC", "-o", lib,
+                        src], check=True)
+    return lib
+
+
+def board_of(build_dir):
+    with open(os.path.join(build_dir, "CMakeCache.txt"), encoding="utf-8") as f:
+        m = re.search(r"^FELIS_BOARD:\w+=(\S+)", f.read(), re.M)
+    if not m:
+        sys.exit(f"{build_dir}: not a felis cross build tree (no FELIS_BOARD)")
+    return m.group(1)
+
+
+def run_counted(build_dir, plugin, elf, args=()):
+    """Runs elf under the plugin; returns {kind: (n, sum, min, max)} and the guest's output."""
+    tags = ",".join("tag=" + k for k in KINDS)
+    proc = subprocess.run(
+        [QEMU_RUN, "--machine", board_of(build_dir), "--plugin", f"{plugin},{tags}", elf,
+         *args], capture_output=True, text=True, timeout=600)
+    if proc.returncode != 0:
+        sys.exit(f"{elf} exited {proc.returncode}:\n{proc.stdout}{proc.stderr}")
+    stats = {}
+    for m in re.finditer(r"insncount: kind=(\w+) n=(\d+) sum=(\d+) min=(\d+) max=(\d+)",
+                         proc.stderr):
+        stats[m.group(1)] = tuple(int(m.group(i)) for i in range(2, 6))
+    if stats.get("calib", (0,))[0] < 1:
+        sys.exit(f"{elf}: no calibration region counted:\n{proc.stderr}")
+    return stats, proc.stdout
+
+
+def corrected(stats, kind):
+    """(n, mean, min, max) of kind with the marker overhead removed."""
+    n, total, lo, hi = stats.get(kind, (0, 0, 0, 0))
+    calib = stats["calib"][1] // stats["calib"][0]
+    if n == 0:
+        return 0, 0.0, 0, 0
+    return n, total / n - calib, lo - calib, hi - calib
+
+
+def selftest(build_dir, plugin):
+    elf = os.path.join(build_dir, "bin", "target_insncount_selftest.elf")
+    stats, _ = run_counted(build_dir, plugin, elf)
+    n, mean, lo, hi = corrected(stats, "nop100")
+    print(f"insncount self-test on {board_of(build_dir)}: {n} regions of 100 NOPs counted "
+          f"min {lo} max {hi} (calib {stats['calib'][1]})")
+    return 0 if n == 5 and lo == 100 and hi == 100 else 1
+
+
+def bench(preset, build_dir, plugin, do_build):
+    if do_build:
+        if not os.path.exists(os.path.join(build_dir, "CMakeCache.txt")):
+            subprocess.run(["cmake", "--preset", preset], cwd=ROOT, check=True,
+                           stdout=subprocess.DEVNULL)
+        subprocess.run(["cmake", "--build", "--preset", preset], cwd=ROOT, check=True,
+                       stdout=subprocess.DEVNULL)
+    bindir = os.path.join(build_dir, "bin")
+    with open(os.path.join(bindir, "felis-fw.size.json"), encoding="utf-8") as f:
+        size = json.load(f)
+    replay = os.path.join(bindir, "target_golden_replay.elf")
+    with open(os.path.join(bindir, "target_golden_replay.args"), encoding="utf-8") as f:
+        replay_args = f.read().split()
+    stats, _ = run_counted(build_dir, plugin, replay, replay_args)
+    rows = {k: corrected(stats, k) for k in ("held", "falling", "policy", "landed")}
+    n_f, mean_f, _, _ = rows["falling"]
+    n_p, mean_p, _, _ = rows["policy"]
+    fall_mean = (mean_f * n_f + mean_p * n_p) / max(1, n_f + n_p)
+    print(f"[{preset}] felis-fw.elf ({board_of(build_dir)}): flash {size['flash_b']} B, "
+          f"RAM {size['ram_b']} B (data {size['data_b']} + bss {size['bss_b']} + stack "
+          f"reserve {size['stack_reserved_b']}), max stack {size['max_stack_b']} B "
+          f"(main {size['main_stack_b']} + ISR {size['isr_stack_b']})")
+    print(f"[{preset}] instructions per Controller::Step() (exact, QEMU TCG plugin):")
+    for kind, (n, mean, lo, hi) in rows.items():
+        print(f"[{preset}]   {kind:8s} n={n:5d} mean {mean:8.1f} min {lo:6d} max {hi:6d}")
+    print(f"[{preset}]   whole fall (falling+policy ticks) mean {fall_mean:.1f} "
+          f"(aim < {AIM_TICK}); policy max {rows['policy'][3]} (aim < {AIM_POLICY})")
+    return {"preset": preset, "size": size, "ticks": rows, "fall_mean": fall_mean}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--presets", nargs="*", default=["cortex-m4", "cortex-m3"])
+    ap.add_argument("--no-build", action="store_true", help="use the trees as they are")
+    ap.add_argument("--selftest", action="store_true")
+    ap.add_argument("--build-dir", help="with --selftest: the cross build tree")
+    ap.add_argument("--json", help="write the figures to this file")
+    args = ap.parse_args()
+    if args.selftest:
+        build_dir = os.path.abspath(args.build_dir)
+        return selftest(build_dir, build_plugin(os.path.join(build_dir, "bench")))
+    plugin = build_plugin(os.path.join(ROOT, "build", "target-bench"))
+    results = [bench(p, os.path.join(ROOT, "build", p), plugin, not args.no_build)
+               for p in args.presets]
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as f:
+            json.dump(results, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
