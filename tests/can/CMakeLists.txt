@@ -1,0 +1,48 @@
+# SPDX-License-Identifier: MIT
+# CAN codec tests: unit tests, a bounded libFuzzer run (clang-14), the codec's arm-none-eabi
+# build (no float helpers, no allocation), and the candump log readers (python-can, log2asc).
+
+# firmware/CMakeLists.txt adds firmware/can once the firmware core lands; until then pull it in.
+if(NOT TARGET felis_can_codec)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/firmware/can ${PROJECT_BINARY_DIR}/firmware/can)
+endif()
+
+add_executable(can_codec_test codec_mit_test.cpp codec_messages_test.cpp)
+target_link_libraries(can_codec_test PRIVATE felis_can_codec felis_warnings GTest::gtest_main)
+gtest_discover_tests(can_codec_test PROPERTIES LABELS can)
+
+# --- libFuzzer target: built directly with clang-14 (the host build may be GCC) -------------
+set(FELIS_CAN_FUZZ_SECONDS 20 CACHE STRING "Seconds the can_codec_fuzz ctest runs the fuzzer")
+find_program(FELIS_CLANGXX_14 clang++-14)
+if(FELIS_CLANGXX_14)
+  set(codec_dir ${PROJECT_SOURCE_DIR}/firmware/can)
+  set(fuzz_sources
+    ${CMAKE_CURRENT_SOURCE_DIR}/codec_fuzz.cpp ${codec_dir}/src/decoder.cpp
+    ${codec_dir}/src/messages.cpp ${codec_dir}/src/mit.cpp ${codec_dir}/src/scaling.cpp)
+  set(fuzz_bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/can_codec_fuzz)
+  file(GLOB_RECURSE codec_headers ${codec_dir}/include/*.hpp)
+  add_custom_command(
+    OUTPUT ${fuzz_bin}
+    COMMAND ${FELIS_CLANGXX_14} -std=c++17 -O1 -g -Wall -Wextra -Werror
+            -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+            -I${codec_dir}/include ${fuzz_sources} -o ${fuzz_bin}
+    DEPENDS ${fuzz_sources} ${codec_headers}
+    COMMENT "clang-14 libFuzzer + ASan + UBSan: can_codec_fuzz"
+    VERBATIM)
+  add_custom_target(can_codec_fuzz ALL DEPENDS ${fuzz_bin})
+  add_test(NAME can_codec_fuzz
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh ${fuzz_bin} ${FELIS_CAN_FUZZ_SECONDS}
+                   ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
+  set_tests_properties(can_codec_fuzz PROPERTIES LABELS "can;fuzz" TIMEOUT 120)
+else()
+  message(STATUS "clang++-14 not found: can_codec_fuzz is not built")
+endif()
+
+# --- the codec must build for Cortex-M3 with no float helpers and no allocation -------------
+find_program(FELIS_ARM_GXX arm-none-eabi-g++)
+if(FELIS_ARM_GXX)
+  add_test(NAME can_codec_cortexm3_build
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_cortexm_build.sh ${FELIS_ARM_GXX}
+                   ${PROJECT_SOURCE_DIR}/firmware/can ${CMAKE_CURRENT_BINARY_DIR}/cortexm)
+  set_tests_properties(can_codec_cortexm3_build PROPERTIES LABELS can TIMEOUT 120)
+endif()
