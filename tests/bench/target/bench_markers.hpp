@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Markers for the instruction-count plugin (insncount.c): empty, never-inlined functions whose
 // entry the plugin watches. Measure a region as
-//   BenchBegin(); <region>; BenchEnd(); BenchTag<Kind>();
+//   bench_begin(); <region>; bench_end(); bench_tag_<kind>();
+// The count of a region in C++ includes whatever the compiler schedules between the two
+// calls (for a call of Step(): its argument and result moves).
 // Outside QEMU with the plugin they cost a few instructions and do nothing.
 #pragma once
 
@@ -18,10 +20,12 @@ void bench_tag_nop100();   // plugin self-test: exactly 100 NOPs
 
 namespace felis::bench {
 
-// Measures the markers' overhead once (tagged calib) so the report can subtract it.
+// Measures the markers' own overhead once (tagged calib) so the report can subtract it: the
+// two calls back to back in one asm block, so the compiler cannot schedule anything between
+// them (the begin marker's return plus the call of the end marker).
 inline void BenchCalibrate() {
-  bench_begin();
-  bench_end();
+  asm volatile("bl bench_begin\n bl bench_end" ::: "r0", "r1", "r2", "r3", "r12", "lr", "cc",
+               "memory");
   bench_tag_calib();
 }
 
