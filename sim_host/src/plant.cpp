@@ -239,10 +239,12 @@ void Plant::StepImuPeriod() {
   if (done_) return;
   const double imu_dt_s = 1.0 / params_.imu.rate_hz;
   Eigen::Vector3d rate_world = Eigen::Vector3d::Zero();
+  if (phase_ == Phase::kHeld && time_s_ >= params_.drop.hold_s - 1e-12) {
+    phase_ = Phase::kFalling;  // released from rest
+  }
   if (phase_ == Phase::kHeld) {
     time_s_ += imu_dt_s;
     for (auto& s : servos_) s.Advance(imu_dt_s, time_s_);
-    if (time_s_ >= params_.drop.hold_s - 1e-12) phase_ = Phase::kFalling;  // released from rest
   } else {
     for (int k = 0; k < substeps_per_imu_ && !done_; ++k) {
       if (phase_ == Phase::kFalling) pre_step_state_ = state();

@@ -92,7 +92,7 @@ std::vector<Entry> Schema(RobotParams* p) {
        "gravity (paper: g/4)"},
       {"drop.height_m", "m", 0.05, 100.0, 1.0, &p->drop.height_m,
        "height of the robot's lowest point at release"},
-      {"drop.physics_dt_s", "s", 1e-5, 0.001, 0.0005, &p->drop.physics_dt_s,
+      {"drop.physics_dt_s", "s", 1e-5, 0.001, 0.0002, &p->drop.physics_dt_s,
        "internal physics step (<= 1 ms: momentum drift scales with it)"},
       {"drop.servo_dt_s", "s", 0.001, 0.1, 0.02, &p->drop.servo_dt_s, "servo loop (paper: 0.02 s)"},
       {"drop.policy_dt_s", "s", 0.01, 1.0, 0.1, &p->drop.policy_dt_s,
@@ -232,7 +232,7 @@ std::string DescribeRobotParamSchema() {
   std::ostringstream out;
   char line[256];
   for (const Entry& e : Schema(&p)) {
-    std::snprintf(line, sizeof line, "%-36s %10g %-18s [%g, %g]  %s\n", e.key, e.def, e.unit, e.min,
+    std::snprintf(line, sizeof line, "%-36s %12.10g %-18s [%g, %g]  %s\n", e.key, e.def, e.unit, e.min,
                   e.max, e.doc);
     out << line;
   }

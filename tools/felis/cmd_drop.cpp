@@ -72,7 +72,7 @@ Runner AddDropCommand(CLI::App& app, const CommonOptions& common) {
                  "lowest point above the ground at release, m "
                  "(default: drop.height_m = 1.0)");
   app.add_option("--gravity", o->gravity_m_s2, "gravity, m/s^2 (default: drop.gravity_m_s2 = g/4)");
-  app.add_option("--dt", o->dt_s, "physics step, s (default: drop.physics_dt_s = 0.0005)");
+  app.add_option("--dt", o->dt_s, "physics step, s (default: drop.physics_dt_s = 0.0002)");
   app.add_option("--actions", o->actions,
                  "open-loop action indices 0..24, comma separated, one per policy period (0.1 s); "
                  "the last is held. Without it the servos hold neutral (the unlearned robot)");

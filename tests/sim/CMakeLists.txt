@@ -1,0 +1,20 @@
+# SPDX-License-Identifier: MIT
+# Plant tests: physics checked against independent expectations.
+add_executable(test_sim
+  test_robot_params.cpp
+  test_robot_model.cpp
+  test_free_fall.cpp
+  test_imu.cpp)
+target_link_libraries(test_sim PRIVATE felis_sim GTest::gtest_main felis_warnings)
+target_compile_definitions(test_sim PRIVATE FELIS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "sim")
+
+# The command line: bad input gives a clear error and a non-zero exit.
+add_test(NAME felis_drop_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli -P ${CMAKE_CURRENT_SOURCE_DIR}/drop_cli.cmake)
+set_tests_properties(felis_drop_cli PROPERTIES LABELS "sim;cli")
+
+# ---- MuJoCo cross-engine tests (owner: mj; tests/sim/mujoco builds test_cross_engine.cpp) ----
+if(TARGET felis_mujoco)
+  add_subdirectory(mujoco)
+endif()
