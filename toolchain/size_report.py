@@ -74,9 +74,11 @@ def read_ci(objects):
             if os.path.exists(ci):
                 with open(ci, encoding="utf-8", errors="replace") as f:
                     for m in node_re.finditer(f.read()):
-                        frames[m.group(1)] = max(frames.get(m.group(1), 0), int(m.group(2)))
+                        # Local (static, anonymous-namespace) functions are "file:name".
+                        name = m.group(1).rsplit(":", 1)[-1]
+                        frames[name] = max(frames.get(name, 0), int(m.group(2)))
                         if m.group(3).startswith("dynamic") and "bounded" not in m.group(3):
-                            dynamic.add(m.group(1))
+                            dynamic.add(name)
                 break
     return frames, dynamic
 

@@ -47,3 +47,7 @@ endif()
 
 # Benchmark support lives with the benchmarks (tests/bench/target) but builds in cross trees.
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../bench/target ${CMAKE_CURRENT_BINARY_DIR}/bench)
+
+# The firmware core's building blocks on the target CPU, against exact known values.
+felis_add_image(target_firmware_core SOURCES firmware_core_test.cpp LIBS felis_firmware)
+add_test(NAME target.firmware_core COMMAND target_firmware_core)
