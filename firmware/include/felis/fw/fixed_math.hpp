@@ -18,8 +18,8 @@
 
 namespace felis::fw {
 
-inline constexpr int64_t kAtan2MaxErrorLsb = 128;  // 128 / 2^32 turn = 1.1e-5 deg
-inline constexpr int64_t kSinCosMaxErrorLsb = 32;  // 32 / 2^30 = 3.0e-8
+inline constexpr int64_t kAtan2MaxErrorLsb = 32;  // 32 / 2^32 turn = 2.7e-6 deg (measured 14)
+inline constexpr int64_t kSinCosMaxErrorLsb = 32;  // 32 / 2^30 = 3.0e-8 (measured 18)
 
 // floor(sqrt(x)), exact, for all x.
 uint32_t Isqrt64(uint64_t x);
