@@ -24,23 +24,25 @@ foreach(console semihost uart)
 endforeach()
 
 # ---- The firmware image felis-fw.elf -------------------------------------------------------
-# The policy table embedded in flash: a committed table file (first existing candidate, or
-# -DFELIS_DEFAULT_POLICY=path). Until trained tables exist (issue 4) the candidates are the
-# firmware tests' golden-fall table; failing that, a deterministic synthetic table generated
-# at build time from the documented format (toolchain/gen_synthetic_policy.py).
-set(_policy_candidates
-    ${CMAKE_SOURCE_DIR}/config/policy/default.fqtb
-    ${CMAKE_SOURCE_DIR}/tests/data/golden_policy.fqtb)
-set(_policy_default "")
-foreach(candidate ${_policy_candidates})
-  if(_policy_default STREQUAL "" AND EXISTS ${candidate})
-    set(_policy_default ${candidate})
-  endif()
-endforeach()
-set(FELIS_DEFAULT_POLICY "${_policy_default}" CACHE FILEPATH
-    "Policy table embedded in felis-fw.elf (empty: generate the synthetic one)")
+# The policy table embedded in flash, converted at build time (toolchain/embed_blob.py):
+#   1. -DFELIS_DEFAULT_POLICY=<table file> if given, else config/policy/default.fqtb (the
+#      trained default, issue 4) if committed;
+#   2. else the table of the firmware tests' golden fall (tests/data/golden_fall_180.bin
+#      carries the table the host ran it with);
+#   3. else a deterministic synthetic table generated from the documented format
+#      (toolchain/gen_synthetic_policy.py), so a tree without data still builds.
+set(FELIS_DEFAULT_POLICY "" CACHE FILEPATH "Q-table file embedded in felis-fw.elf (empty: auto)")
 set(policy_src ${CMAKE_CURRENT_BINARY_DIR}/gen/default_policy.cpp)
-if(FELIS_DEFAULT_POLICY STREQUAL "")
+set(policy_golden ${CMAKE_SOURCE_DIR}/tests/data/golden_fall_180.bin)
+set(embed_args)
+if(NOT FELIS_DEFAULT_POLICY STREQUAL "")
+  set(policy_bin ${FELIS_DEFAULT_POLICY})
+elseif(EXISTS ${CMAKE_SOURCE_DIR}/config/policy/default.fqtb)
+  set(policy_bin ${CMAKE_SOURCE_DIR}/config/policy/default.fqtb)
+elseif(EXISTS ${policy_golden})
+  set(policy_bin ${policy_golden})
+  set(embed_args --from-golden)
+else()
   set(policy_bin ${CMAKE_CURRENT_BINARY_DIR}/gen/synthetic_policy.fqtb)
   add_custom_command(OUTPUT ${policy_bin}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/gen
@@ -48,15 +50,12 @@ if(FELIS_DEFAULT_POLICY STREQUAL "")
     DEPENDS ${FELIS_TOOLCHAIN_DIR}/gen_synthetic_policy.py
     COMMENT "Generating the synthetic policy table (no committed policy file)"
     VERBATIM)
-  message(STATUS "felis-fw: no committed policy table, embedding a synthetic one")
-else()
-  set(policy_bin ${FELIS_DEFAULT_POLICY})
-  message(STATUS "felis-fw: embedding policy table ${FELIS_DEFAULT_POLICY}")
 endif()
+message(STATUS "felis-fw: embedding the policy table from ${policy_bin} ${embed_args}")
 add_custom_command(OUTPUT ${policy_src}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/gen
-  COMMAND ${Python3_EXECUTABLE} ${FELIS_TOOLCHAIN_DIR}/embed_blob.py ${policy_bin} ${policy_src}
-          felis::hal::cortexm kDefaultPolicy
+  COMMAND ${Python3_EXECUTABLE} ${FELIS_TOOLCHAIN_DIR}/embed_blob.py ${embed_args} ${policy_bin}
+          ${policy_src} felis::hal::cortexm kDefaultPolicy
   DEPENDS ${policy_bin} ${FELIS_TOOLCHAIN_DIR}/embed_blob.py
   COMMENT "Embedding the policy table into flash"
   VERBATIM)

@@ -4,6 +4,10 @@
 # PASS_REGULAR_EXPRESSION (it would override the exit status).
 set(expect_status ${CMAKE_CURRENT_SOURCE_DIR}/expect_status.cmake)
 
+# Benchmark support lives with the benchmarks (tests/bench/target) but builds in cross trees;
+# first, since the golden replay links its markers.
+add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../bench/target ${CMAKE_CURRENT_BINARY_DIR}/bench)
+
 # Board support: reset, .data/.bss, SysTick time base, console, stack reserve.
 felis_add_image(target_boot SOURCES boot_test.cpp)
 add_test(NAME target.boot COMMAND target_boot)
@@ -45,9 +49,45 @@ if(NOT FELIS_BOARD_HAS_FPU)
                    -P ${expect_status})
 endif()
 
-# Benchmark support lives with the benchmarks (tests/bench/target) but builds in cross trees.
-add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../bench/target ${CMAKE_CURRENT_BINARY_DIR}/bench)
-
 # The firmware core's building blocks on the target CPU, against exact known values.
 felis_add_image(target_firmware_core SOURCES firmware_core_test.cpp LIBS felis_firmware)
 add_test(NAME target.firmware_core COMMAND target_firmware_core)
+
+# Golden vectors: the host-recorded falls (tests/data/golden_*.bin, written by the firmware
+# tests' felis_golden_gen) replayed through the controller on the target, bit for bit.
+set(golden_format ${CMAKE_SOURCE_DIR}/tests/firmware/golden_format.hpp)
+if(EXISTS ${golden_format})
+  felis_add_image(target_golden_replay SOURCES golden_replay.cpp
+                  LIBS felis_firmware felis_bench_markers)
+  target_include_directories(target_golden_replay PRIVATE ${CMAKE_SOURCE_DIR}/tests/firmware)
+  file(GLOB golden_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/data/golden_*.bin)
+  list(SORT golden_files)
+  if(NOT golden_files)
+    # The format exists but no recorded fall: that is a failure, not a skipped test.
+    add_test(NAME target.golden.files_present COMMAND ${CMAKE_COMMAND} -E false)
+  endif()
+  foreach(file ${golden_files})
+    get_filename_component(stem ${file} NAME_WE)
+    add_test(NAME target.golden.${stem} COMMAND target_golden_replay ${file})
+  endforeach()
+  # The comparison can fail: one psi LSB changed in record 700 (CRC re-sealed) is caught.
+  if(golden_files)
+    list(GET golden_files 0 golden_first)
+    set(golden_bad ${CMAKE_CURRENT_BINARY_DIR}/golden_one_lsb_off.bin)
+    add_custom_command(OUTPUT ${golden_bad}
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/corrupt_golden.py ${golden_first}
+              ${golden_bad} 700
+      DEPENDS ${golden_first} ${CMAKE_CURRENT_SOURCE_DIR}/corrupt_golden.py VERBATIM)
+    add_custom_target(target_golden_bad_file ALL DEPENDS ${golden_bad})
+    add_test(NAME target.golden.detects_mismatch
+             COMMAND ${CMAKE_COMMAND} -DEXPECT=1 "-DOUTPUT_MATCH= 1 mismatches \\(first at record 700\\)"
+                     "-DCMD=${CMAKE_CROSSCOMPILING_EMULATOR};$<TARGET_FILE:target_golden_replay>;${golden_bad}"
+                     -P ${expect_status})
+  endif()
+  # The fall the benchmark replays (target_bench.py reads this): the 180 deg one if present.
+  set(bench_fall ${CMAKE_SOURCE_DIR}/tests/data/golden_fall_180.bin)
+  if(NOT EXISTS ${bench_fall} AND golden_files)
+    list(GET golden_files 0 bench_fall)
+  endif()
+  file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/bin/target_golden_replay.args CONTENT "${bench_fall}\n")
+endif()
