@@ -51,7 +51,9 @@ ControllerConfig DefaultControllerConfig() {
 Controller::Controller(const ControllerConfig& config) : cfg_(config), est_(config.estimator) {}
 
 QTableError Controller::Start(const uint8_t* table, size_t size) {
+  ActionSelector* const selector = selector_;
   *this = Controller(cfg_);
+  selector_ = selector;
   const QTableError err = ParseQTable(table, size, &table_);
   if (err != QTableError::kOk) return err;  // stays in fault with kBadTable
   phase_ = Phase::kHeld;
@@ -100,6 +102,8 @@ void Controller::UpdatePhase(const AccelInfo& a) {
 void Controller::Policy(const Posture& p) {
   state_index_ = StateIndex(table_.space, Features(p));
   action_ = ArgmaxAction(table_, state_index_);
+  if (selector_ != nullptr) action_ = selector_->SelectAction(state_index_, action_);
+  if (action_ >= table_.num_actions) action_ = 0;
   for (int i = 0; i < kNumServos; ++i) target_[i] = ActionTarget(table_, action_, i);
 }
 

@@ -45,6 +45,19 @@ struct ControllerConfig {
 // chosen from the plant's traces (controller.cpp says why).
 ControllerConfig DefaultControllerConfig();
 
+// Chooses the action at a policy tick instead of the table's argmax: the seam host-side
+// training uses for exploration (Sarsa's epsilon-greedy), so the learner sees exactly the
+// state the flying firmware computes. A slow path (10 Hz), hence a small virtual interface.
+// The target never installs one.
+class ActionSelector {
+ public:
+  // state_index: the quantized state of this policy tick; greedy: the table's argmax.
+  virtual uint16_t SelectAction(uint32_t state_index, uint16_t greedy) = 0;
+
+ protected:
+  ~ActionSelector() = default;
+};
+
 class Controller {
  public:
   explicit Controller(const ControllerConfig& config);
@@ -52,6 +65,8 @@ class Controller {
   // Validate the policy table (caller-owned, must outlive the controller) and reset to
   // held. A refused table puts the controller in fault (kBadTable) and returns the error.
   QTableError Start(const uint8_t* table, size_t size);
+  // nullptr (the default) flies the table's argmax. Survives Start().
+  void SetActionSelector(ActionSelector* selector) { selector_ = selector; }
 
   TickOutputs Step(const TickInputs& in);
 
@@ -89,6 +104,7 @@ class Controller {
   ServoCommand cmd_[kNumServos];
   uint16_t action_ = 0;
   uint32_t state_index_ = 0;
+  ActionSelector* selector_ = nullptr;
 };
 
 }  // namespace felis::fw
