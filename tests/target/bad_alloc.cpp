@@ -4,7 +4,9 @@
 #include <cstddef>
 #include <cstdint>
 
-extern "C" void* _sbrk(std::ptrdiff_t) { return reinterpret_cast<void*>(-1); }
+extern "C" void* _sbrk(std::ptrdiff_t) {
+  return reinterpret_cast<void*>(-1);
+}
 
 volatile int32_t g_value = 5;
 int32_t* volatile g_escape = nullptr;  // the allocation escapes, so it cannot be elided

@@ -5,4 +5,6 @@
 volatile float g_f = 1.5f;
 volatile double g_d = 2.5;
 
-int main() { return static_cast<int>(g_f * 3.0f + static_cast<float>(g_d * g_d)) == 9 ? 0 : 1; }
+int main() {
+  return static_cast<int>(g_f * 3.0f + static_cast<float>(g_d * g_d)) == 9 ? 0 : 1;
+}

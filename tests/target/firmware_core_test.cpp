@@ -19,7 +19,9 @@ int64_t AngleDiff(fw::BinaryAngle a, uint32_t expected_raw) {
   return d < 0 ? -d : d;
 }
 
-int64_t Abs(int64_t v) { return v < 0 ? -v : v; }
+int64_t Abs(int64_t v) {
+  return v < 0 ? -v : v;
+}
 
 void FixedPoint(felis::target::Checker& c) {
   const fw::Q16 max = fw::Q16::Max();
@@ -82,7 +84,7 @@ void State(felis::target::Checker& c) {
   c.ExpectEq(fw::StateIndex(space, f), 0 * 32 + 16, "psi -180 deg in bin 0");
   f.Set(fw::Feature::kPsi, INT32_MIN + 0x08000000 - 1);  // just below -168.75 deg
   c.ExpectEq(fw::StateIndex(space, f), 0 * 32 + 16, "psi bin 0 upper edge");
-  f.Set(fw::Feature::kPsi, INT32_MAX);  // just below +180 deg
+  f.Set(fw::Feature::kPsi, INT32_MAX);      // just below +180 deg
   f.Set(fw::Feature::kTheta, -0x08000000);  // -11.25 deg: first value of bin 15
   c.ExpectEq(fw::StateIndex(space, f), 31 * 32 + 15, "psi 179.99 bin 31, theta -11.25 bin 15");
 }

@@ -99,14 +99,11 @@ int main() {
   const uint32_t table_bytes = Get32(header + 8);
   const uint32_t num_records = Get32(header + 12);
   const uint32_t rec_off = Get32(header + 24);
-  const bool header_ok = std::memcmp(header, "FGLD", 4) == 0 &&
-                         Get16(header + 4) == golden::kVersion &&
-                         Get16(header + 6) == golden::kHeaderBytes &&
-                         Get16(header + 16) == golden::kInputBytes &&
-                         Get16(header + 18) == golden::kOutputBytes &&
-                         Get32(header + 20) == golden::kHeaderBytes &&
-                         rec_off == ((golden::kHeaderBytes + table_bytes + 3u) & ~3u) &&
-                         table_bytes <= kMaxTableBytes;
+  const bool header_ok =
+      std::memcmp(header, "FGLD", 4) == 0 && Get16(header + 4) == golden::kVersion &&
+      Get16(header + 6) == golden::kHeaderBytes && Get16(header + 16) == golden::kInputBytes &&
+      Get16(header + 18) == golden::kOutputBytes && Get32(header + 20) == golden::kHeaderBytes &&
+      rec_off == ((golden::kHeaderBytes + table_bytes + 3u) & ~3u) && table_bytes <= kMaxTableBytes;
   if (!check.Expect(header_ok, "golden header valid (and table fits)")) return check.Finish();
   uint8_t pad[4];
   if (!check.Expect(in.Read(g_table, table_bytes) &&

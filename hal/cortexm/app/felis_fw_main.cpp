@@ -39,7 +39,8 @@ int main() {
     return kStatusBadTable;
   }
   const uint64_t t0_us = cm::SysTickTimeBase::NowUs();
-  const cm::SelfTestResult r = cm::RunControllerSelfTest(cm::kDefaultPolicy, cm::kDefaultPolicyBytes);
+  const cm::SelfTestResult r =
+      cm::RunControllerSelfTest(cm::kDefaultPolicy, cm::kDefaultPolicyBytes);
   const uint64_t t1_us = cm::SysTickTimeBase::NowUs();
 
   cm::ConsoleWrite(r.failures == 0u ? ": PASS" : ": FAIL");

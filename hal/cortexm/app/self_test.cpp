@@ -12,11 +12,11 @@ namespace {
 using fw::BinaryAngle;
 
 // Scenario, in 1 kHz ticks (tick t happens at t ms; IMU timestamps are the same).
-constexpr uint32_t kReleaseAt = 500;   // accel reads 0 from here (free fall)
-constexpr uint32_t kRollFrom = 600;    // gyro x = 90 deg/s on [kRollFrom, kRollTo)
+constexpr uint32_t kReleaseAt = 500;  // accel reads 0 from here (free fall)
+constexpr uint32_t kRollFrom = 600;   // gyro x = 90 deg/s on [kRollFrom, kRollTo)
 constexpr uint32_t kRollTo = 700;
-constexpr uint32_t kImpactAt = 800;    // one saturated accel sample
-constexpr uint32_t kImuStopAt = 850;   // no IMU samples from here
+constexpr uint32_t kImpactAt = 800;   // one saturated accel sample
+constexpr uint32_t kImuStopAt = 850;  // no IMU samples from here
 constexpr uint32_t kEnd = 900;
 constexpr int16_t kRollRateCounts = 1476;  // 90 deg/s * 16.4 LSB/(deg/s)
 
@@ -159,20 +159,21 @@ SelfTestResult RunControllerSelfTest(const uint8_t* table, size_t size) {
       check.Expect(Near(t.theta, kTheta0Ba, kOneDegBa), "held theta within 1 deg");
     }
     if (t.phase == fw::Phase::kFalling && r.release_tick == 0) r.release_tick = tick;
-    if (t.phase == fw::Phase::kFalling &&
-        (tick - r.release_tick) % cfg.policy_period_ticks == 0 && decisions < 3) {
+    if (t.phase == fw::Phase::kFalling && (tick - r.release_tick) % cfg.policy_period_ticks == 0 &&
+        decisions < 3) {
       uint32_t state = 0;
       const int32_t psi_ba = tick >= kRollTo ? kPsi1Ba : kPsi0Ba;
       const uint16_t action = ExpectedAction(q, psi_ba, kTheta0Ba, &state);
       r.actions[decisions++] = t.action;
-      decisions_ok = decisions_ok && t.state_index == state && t.action == action &&
-                     out.servo_update;
+      decisions_ok =
+          decisions_ok && t.state_index == state && t.action == action && out.servo_update;
       for (int i = 0; i < fw::kNumServos; ++i) {
         decisions_ok = decisions_ok &&
                        CommandMatches(g_board.sent(i), fw::ActionTarget(q, action, i), limit_q16);
       }
     }
-    if (tick == kRollTo + 50) check.Expect(Near(t.psi, kPsi1Ba, kOneDegBa), "rolled psi within 1 deg");
+    if (tick == kRollTo + 50)
+      check.Expect(Near(t.psi, kPsi1Ba, kOneDegBa), "rolled psi within 1 deg");
     if (t.phase == fw::Phase::kLanded && r.impact_tick == 0) r.impact_tick = tick;
     if (t.phase == fw::Phase::kFault && r.fault_tick == 0) {
       r.fault_tick = tick;
@@ -185,8 +186,9 @@ SelfTestResult RunControllerSelfTest(const uint8_t* table, size_t size) {
     }
   }
   check.Expect(held_cadence_ok, "held PD update every servo period, only then");
-  check.Expect(held_updates == (r.release_tick + cfg.servo_period_ticks - 1) / cfg.servo_period_ticks,
-               "held PD update count");
+  check.Expect(
+      held_updates == (r.release_tick + cfg.servo_period_ticks - 1) / cfg.servo_period_ticks,
+      "held PD update count");
   check.Expect(r.release_tick == kReleaseAt + cfg.freefall_samples - 1u,
                "release after freefall_samples samples");
   check.Expect(decisions == 3 && decisions_ok, "policy picks the table's argmax, PD drives to it");

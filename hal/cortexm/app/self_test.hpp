@@ -28,7 +28,7 @@ struct SelfTestResult {
   uint32_t release_tick = 0;
   uint32_t impact_tick = 0;
   uint32_t fault_tick = 0;
-  uint16_t actions[3] = {0, 0, 0};      // the three policy decisions
+  uint16_t actions[3] = {0, 0, 0};  // the three policy decisions
 };
 
 // Runs the scenario against a controller started on `table` (size bytes, caller-owned).

@@ -12,7 +12,9 @@ namespace felis::hal::cortexm {
 namespace {
 
 constexpr uint32_t kCoreClockHz = 25'000'000u;  // MPS2 FPGA SYSCLK; no PLL to program
-volatile uint32_t& Scb(uintptr_t address) { return *reinterpret_cast<volatile uint32_t*>(address); }
+volatile uint32_t& Scb(uintptr_t address) {
+  return *reinterpret_cast<volatile uint32_t*>(address);
+}
 constexpr uintptr_t kScbCcr = 0xE000ED14u;    // configuration and control
 constexpr uintptr_t kScbShcsr = 0xE000ED24u;  // system handler control and state
 constexpr uintptr_t kScbCpacr = 0xE000ED88u;  // coprocessor access control
@@ -22,9 +24,13 @@ constexpr uint32_t kCpacrCp10Cp11Full = 0xFu << 20;
 
 }  // namespace
 
-uint32_t CoreClockHz() { return kCoreClockHz; }
+uint32_t CoreClockHz() {
+  return kCoreClockHz;
+}
 
-const char* BoardName() { return FELIS_BOARD_NAME; }
+const char* BoardName() {
+  return FELIS_BOARD_NAME;
+}
 
 void BoardInit() {
   if (FELIS_BOARD_HAS_FPU) {
@@ -40,6 +46,8 @@ void BoardInit() {
   ConsoleInit();
 }
 
-void BoardExit(int status) { semihost::Exit(status); }
+void BoardExit(int status) {
+  semihost::Exit(status);
+}
 
 }  // namespace felis::hal::cortexm

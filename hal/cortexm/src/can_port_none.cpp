@@ -5,8 +5,14 @@
 
 namespace felis::hal::cortexm {
 
-bool CanPortInit(uint32_t /*bitrate_bps*/) { return false; }
-bool CanPortSend(const CanFrame& /*frame*/) { return false; }
-bool CanPortReceive(CanFrame* /*frame*/) { return false; }
+bool CanPortInit(uint32_t /*bitrate_bps*/) {
+  return false;
+}
+bool CanPortSend(const CanFrame& /*frame*/) {
+  return false;
+}
+bool CanPortReceive(CanFrame* /*frame*/) {
+  return false;
+}
 
 }  // namespace felis::hal::cortexm

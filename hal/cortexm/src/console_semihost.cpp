@@ -7,6 +7,8 @@ namespace felis::hal::cortexm {
 
 void ConsoleInit() {}
 
-void ConsoleWrite(const char* text) { semihost::Write0(text); }
+void ConsoleWrite(const char* text) {
+  semihost::Write0(text);
+}
 
 }  // namespace felis::hal::cortexm

@@ -18,10 +18,18 @@ constexpr uint32_t kCtrlTxEnable = 1u << 0;
 volatile uint32_t& Reg(uintptr_t offset) {
   return *reinterpret_cast<volatile uint32_t*>(kUart0Base + offset);
 }
-volatile uint32_t& Data() { return Reg(0x00); }
-volatile uint32_t& State() { return Reg(0x04); }
-volatile uint32_t& Ctrl() { return Reg(0x08); }
-volatile uint32_t& BaudDiv() { return Reg(0x10); }
+volatile uint32_t& Data() {
+  return Reg(0x00);
+}
+volatile uint32_t& State() {
+  return Reg(0x04);
+}
+volatile uint32_t& Ctrl() {
+  return Reg(0x08);
+}
+volatile uint32_t& BaudDiv() {
+  return Reg(0x10);
+}
 
 }  // namespace
 

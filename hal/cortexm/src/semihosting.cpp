@@ -26,7 +26,9 @@ int Call(int op, const void* arg) {
 
 }  // namespace
 
-void Write0(const char* text) { Call(kSysWrite0, text); }
+void Write0(const char* text) {
+  Call(kSysWrite0, text);
+}
 
 void Exit(int status) {
   const uint32_t block[2] = {kAdpStoppedApplicationExit, static_cast<uint32_t>(status)};

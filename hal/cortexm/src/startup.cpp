@@ -40,7 +40,8 @@ extern "C" void Reset_Handler() {
   // Paint the unused stack (below our own frame) for StackHighWaterBytes().
   uint32_t* sp = nullptr;
   asm volatile("mov %0, sp" : "=r"(sp));
-  for (volatile uint32_t* p = &__stack_bottom; p < sp - 16; ++p) *p = felis::hal::cortexm::kStackPaint;
+  for (volatile uint32_t* p = &__stack_bottom; p < sp - 16; ++p)
+    *p = felis::hal::cortexm::kStackPaint;
   for (uint32_t *src = &_sidata, *dst = &_sdata; dst < &_edata;) *dst++ = *src++;
   for (uint32_t* dst = &_sbss; dst < &_ebss;) *dst++ = 0;
   felis::hal::cortexm::BoardInit();

@@ -7,7 +7,9 @@
 namespace felis::hal::cortexm {
 namespace {
 
-volatile uint32_t& Reg(uintptr_t address) { return *reinterpret_cast<volatile uint32_t*>(address); }
+volatile uint32_t& Reg(uintptr_t address) {
+  return *reinterpret_cast<volatile uint32_t*>(address);
+}
 constexpr uintptr_t kCtrl = 0xE000E010u;
 constexpr uintptr_t kLoad = 0xE000E014u;
 constexpr uintptr_t kVal = 0xE000E018u;
@@ -42,9 +44,13 @@ bool SysTickTimeBase::Start(uint32_t tick_rate_hz) {
   return true;
 }
 
-void SysTickTimeBase::Stop() { Reg(kCtrl) = 0u; }
+void SysTickTimeBase::Stop() {
+  Reg(kCtrl) = 0u;
+}
 
-uint32_t SysTickTimeBase::Ticks() { return g_ticks; }
+uint32_t SysTickTimeBase::Ticks() {
+  return g_ticks;
+}
 
 uint64_t SysTickTimeBase::NowUs() {
   uint32_t start = 0;
@@ -68,13 +74,16 @@ uint64_t SysTickTimeBase::NowUs() {
     }
   } while (g_ticks != start);
   const uint32_t elapsed_cycles = g_cycles_per_tick - 1u - val;
-  const uint64_t sub_us =
-      static_cast<uint64_t>(elapsed_cycles) * g_us_per_tick / g_cycles_per_tick;
+  const uint64_t sub_us = static_cast<uint64_t>(elapsed_cycles) * g_us_per_tick / g_cycles_per_tick;
   return static_cast<uint64_t>(ticks) * g_us_per_tick + sub_us;
 }
 
-void SysTickTimeBase::OnTickIsr() { g_ticks = g_ticks + 1u; }
+void SysTickTimeBase::OnTickIsr() {
+  g_ticks = g_ticks + 1u;
+}
 
 }  // namespace felis::hal::cortexm
 
-extern "C" void SysTick_Handler() { felis::hal::cortexm::SysTickTimeBase::OnTickIsr(); }
+extern "C" void SysTick_Handler() {
+  felis::hal::cortexm::SysTickTimeBase::OnTickIsr();
+}

@@ -8,7 +8,9 @@ extern uint32_t __stack_top;
 void Reset_Handler();
 void Fault_Handler();
 void SysTick_Handler();
-void Default_Handler() { Fault_Handler(); }
+void Default_Handler() {
+  Fault_Handler();
+}
 }
 
 namespace {
@@ -16,6 +18,7 @@ using Vector = void (*)();
 constexpr int kIrqCount = 32;
 }  // namespace
 
+// clang-format off
 extern "C" __attribute__((section(".isr_vector"), used)) const Vector g_vectors[16 + kIrqCount] = {
     reinterpret_cast<Vector>(&__stack_top),
     Reset_Handler,
@@ -38,3 +41,4 @@ extern "C" __attribute__((section(".isr_vector"), used)) const Vector g_vectors[
     Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
     Default_Handler, Default_Handler,
 };
+// clang-format on

@@ -3,8 +3,10 @@
 // neither inline nor merge (noinline + noipa), so the plugin sees its entry instruction.
 #include "bench_markers.hpp"
 
-#define FELIS_BENCH_MARKER(name) \
-  extern "C" __attribute__((noinline, noipa, used)) void name() { asm volatile("" ::: "memory"); }
+#define FELIS_BENCH_MARKER(name)                                  \
+  extern "C" __attribute__((noinline, noipa, used)) void name() { \
+    asm volatile("" ::: "memory");                                \
+  }
 
 FELIS_BENCH_MARKER(bench_begin)
 FELIS_BENCH_MARKER(bench_end)

@@ -24,8 +24,8 @@ namespace felis::bench {
 // two calls back to back in one asm block, so the compiler cannot schedule anything between
 // them (the begin marker's return plus the call of the end marker).
 inline void BenchCalibrate() {
-  asm volatile("bl bench_begin\n bl bench_end" ::: "r0", "r1", "r2", "r3", "r12", "lr", "cc",
-               "memory");
+  asm volatile("bl bench_begin\n bl bench_end" ::
+                   : "r0", "r1", "r2", "r3", "r12", "lr", "cc", "memory");
   bench_tag_calib();
 }
 

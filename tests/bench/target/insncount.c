@@ -25,21 +25,20 @@ struct qemu_plugin_insn;
 typedef struct qemu_info_t qemu_info_t;
 enum qemu_plugin_cb_flags { QEMU_PLUGIN_CB_NO_REGS, QEMU_PLUGIN_CB_R_REGS, QEMU_PLUGIN_CB_RW_REGS };
 enum qemu_plugin_op { QEMU_PLUGIN_INLINE_ADD_U64 };
-typedef void (*qemu_plugin_vcpu_tb_trans_cb_t)(qemu_plugin_id_t, struct qemu_plugin_tb *);
-typedef void (*qemu_plugin_vcpu_udata_cb_t)(unsigned int vcpu_index, void *userdata);
-typedef void (*qemu_plugin_udata_cb_t)(qemu_plugin_id_t, void *userdata);
+typedef void (*qemu_plugin_vcpu_tb_trans_cb_t)(qemu_plugin_id_t, struct qemu_plugin_tb*);
+typedef void (*qemu_plugin_vcpu_udata_cb_t)(unsigned int vcpu_index, void* userdata);
+typedef void (*qemu_plugin_udata_cb_t)(qemu_plugin_id_t, void* userdata);
 void qemu_plugin_register_vcpu_tb_trans_cb(qemu_plugin_id_t, qemu_plugin_vcpu_tb_trans_cb_t);
-size_t qemu_plugin_tb_n_insns(const struct qemu_plugin_tb *);
-struct qemu_plugin_insn *qemu_plugin_tb_get_insn(const struct qemu_plugin_tb *, size_t);
-uint64_t qemu_plugin_insn_vaddr(const struct qemu_plugin_insn *);
-const char *qemu_plugin_insn_symbol(const struct qemu_plugin_insn *);
-void qemu_plugin_register_vcpu_insn_exec_inline(struct qemu_plugin_insn *, enum qemu_plugin_op,
-                                                void *, uint64_t);
-void qemu_plugin_register_vcpu_insn_exec_cb(struct qemu_plugin_insn *,
-                                            qemu_plugin_vcpu_udata_cb_t,
-                                            enum qemu_plugin_cb_flags, void *);
-void qemu_plugin_register_atexit_cb(qemu_plugin_id_t, qemu_plugin_udata_cb_t, void *);
-void qemu_plugin_outs(const char *);
+size_t qemu_plugin_tb_n_insns(const struct qemu_plugin_tb*);
+struct qemu_plugin_insn* qemu_plugin_tb_get_insn(const struct qemu_plugin_tb*, size_t);
+uint64_t qemu_plugin_insn_vaddr(const struct qemu_plugin_insn*);
+const char* qemu_plugin_insn_symbol(const struct qemu_plugin_insn*);
+void qemu_plugin_register_vcpu_insn_exec_inline(struct qemu_plugin_insn*, enum qemu_plugin_op,
+                                                void*, uint64_t);
+void qemu_plugin_register_vcpu_insn_exec_cb(struct qemu_plugin_insn*, qemu_plugin_vcpu_udata_cb_t,
+                                            enum qemu_plugin_cb_flags, void*);
+void qemu_plugin_register_atexit_cb(qemu_plugin_id_t, qemu_plugin_udata_cb_t, void*);
+void qemu_plugin_outs(const char*);
 
 __attribute__((visibility("default"))) int qemu_plugin_version = 1;
 
@@ -48,32 +47,34 @@ enum { kMaxKinds = 8, kNameLen = 32 };
 struct kind_stats {
   char name[kNameLen];
   char symbol[kNameLen + 16];
-  uint64_t entry_pc;  /* first instruction of bench_tag_<name>, once seen */
+  uint64_t entry_pc; /* first instruction of bench_tag_<name>, once seen */
   uint64_t n, sum, min, max;
 };
 
-static uint64_t g_count;       /* instructions executed so far (inline counter) */
-static uint64_t g_begin;       /* g_count at the last bench_begin entry */
-static uint64_t g_region;      /* length of the last closed region */
+static uint64_t g_count;  /* instructions executed so far (inline counter) */
+static uint64_t g_begin;  /* g_count at the last bench_begin entry */
+static uint64_t g_region; /* length of the last closed region */
 static bool g_region_valid;
 static uint64_t g_begin_pc = UINT64_MAX, g_end_pc = UINT64_MAX;
 static struct kind_stats g_kinds[kMaxKinds];
 static int g_n_kinds;
 
-static void on_begin(unsigned int vcpu, void *u) {
-  (void)vcpu; (void)u;
+static void on_begin(unsigned int vcpu, void* u) {
+  (void)vcpu;
+  (void)u;
   g_begin = g_count;
 }
 
-static void on_end(unsigned int vcpu, void *u) {
-  (void)vcpu; (void)u;
+static void on_end(unsigned int vcpu, void* u) {
+  (void)vcpu;
+  (void)u;
   g_region = g_count - g_begin;
   g_region_valid = true;
 }
 
-static void on_tag(unsigned int vcpu, void *u) {
+static void on_tag(unsigned int vcpu, void* u) {
   (void)vcpu;
-  struct kind_stats *k = u;
+  struct kind_stats* k = u;
   if (!g_region_valid) return;
   g_region_valid = false;
   if (k->n == 0 || g_region < k->min) k->min = g_region;
@@ -85,9 +86,9 @@ static void on_tag(unsigned int vcpu, void *u) {
 /* Registers cb on insn if it is the entry instruction of symbol `want` (the first address
  * at which the symbol was seen is its entry: translation blocks start at function entries
  * when the function is called). */
-static bool hook_entry(struct qemu_plugin_insn *insn, const char *sym, uint64_t pc,
-                       const char *want, uint64_t *entry_pc, qemu_plugin_vcpu_udata_cb_t cb,
-                       void *udata) {
+static bool hook_entry(struct qemu_plugin_insn* insn, const char* sym, uint64_t pc,
+                       const char* want, uint64_t* entry_pc, qemu_plugin_vcpu_udata_cb_t cb,
+                       void* udata) {
   if (strcmp(sym, want) != 0) return false;
   if (*entry_pc == UINT64_MAX) *entry_pc = pc;
   if (*entry_pc != pc) return false;
@@ -95,14 +96,14 @@ static bool hook_entry(struct qemu_plugin_insn *insn, const char *sym, uint64_t 
   return true;
 }
 
-static void tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb) {
+static void tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb* tb) {
   (void)id;
   const size_t n = qemu_plugin_tb_n_insns(tb);
   for (size_t i = 0; i < n; i++) {
-    struct qemu_plugin_insn *insn = qemu_plugin_tb_get_insn(tb, i);
+    struct qemu_plugin_insn* insn = qemu_plugin_tb_get_insn(tb, i);
     /* Callbacks first, then the inline add: the snapshot excludes the marker's own entry
      * instruction consistently for every region (and calib measures the rest). */
-    const char *sym = qemu_plugin_insn_symbol(insn);
+    const char* sym = qemu_plugin_insn_symbol(insn);
     const uint64_t pc = qemu_plugin_insn_vaddr(insn);
     if (sym != NULL) {
       if (!hook_entry(insn, sym, pc, "bench_begin", &g_begin_pc, on_begin, NULL) &&
@@ -119,11 +120,12 @@ static void tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb) {
   }
 }
 
-static void at_exit(qemu_plugin_id_t id, void *u) {
-  (void)id; (void)u;
+static void at_exit(qemu_plugin_id_t id, void* u) {
+  (void)id;
+  (void)u;
   char line[512];
   for (int k = 0; k < g_n_kinds; k++) {
-    const struct kind_stats *s = &g_kinds[k];
+    const struct kind_stats* s = &g_kinds[k];
     snprintf(line, sizeof line, "insncount: kind=%.31s n=%llu sum=%llu min=%llu max=%llu\n",
              s->name, (unsigned long long)s->n, (unsigned long long)s->sum,
              (unsigned long long)(s->n ? s->min : 0), (unsigned long long)s->max);
@@ -134,12 +136,12 @@ static void at_exit(qemu_plugin_id_t id, void *u) {
 }
 
 __attribute__((visibility("default"))) int qemu_plugin_install(qemu_plugin_id_t id,
-                                                               const qemu_info_t *info,
-                                                               int argc, char **argv) {
+                                                               const qemu_info_t* info, int argc,
+                                                               char** argv) {
   (void)info;
   for (int i = 0; i < argc; i++) {
     if (strncmp(argv[i], "tag=", 4) == 0 && g_n_kinds < kMaxKinds) {
-      struct kind_stats *k = &g_kinds[g_n_kinds++];
+      struct kind_stats* k = &g_kinds[g_n_kinds++];
       snprintf(k->name, sizeof k->name, "%s", argv[i] + 4);
       snprintf(k->symbol, sizeof k->symbol, "bench_tag_%s", argv[i] + 4);
       k->entry_pc = UINT64_MAX;

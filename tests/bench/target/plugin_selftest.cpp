@@ -7,8 +7,8 @@
 int main() {
   felis::bench::BenchCalibrate();
   for (int i = 0; i < 5; ++i) {
-    asm volatile("bl bench_begin\n .rept 100\n nop\n .endr\n bl bench_end" ::: "r0", "r1", "r2",
-                 "r3", "r12", "lr", "cc", "memory");
+    asm volatile("bl bench_begin\n .rept 100\n nop\n .endr\n bl bench_end" ::
+                     : "r0", "r1", "r2", "r3", "r12", "lr", "cc", "memory");
     bench_tag_nop100();
   }
   return 0;

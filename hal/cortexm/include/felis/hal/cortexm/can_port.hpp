@@ -13,8 +13,8 @@
 namespace felis::hal::cortexm {
 
 struct CanFrame {
-  uint32_t id;       // 11-bit standard identifier
-  uint8_t dlc;       // 0..8
+  uint32_t id;  // 11-bit standard identifier
+  uint8_t dlc;  // 0..8
   uint8_t data[8];
 };
 
