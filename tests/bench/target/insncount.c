@@ -13,10 +13,14 @@
  *   -plugin libfelis_insncount.so,tag=held,tag=falling,tag=policy,tag=calib
  * At exit one line per kind goes to the plugin log (qemu -d plugin, stderr):
  *   insncount: kind=held n=300 sum=123456 min=400 max=420
+ * With profile=N it also attributes the instructions executed inside regions to the function
+ * (ELF symbol) they belong to and prints the N largest:
+ *   insncount: profile count=81234 sym=_ZN5felis2fw9Estimator6UpdateE...
  * Single vCPU only (the Cortex-M boards have one). */
 #include <stdbool.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 typedef uint64_t qemu_plugin_id_t;
@@ -59,10 +63,43 @@ static uint64_t g_begin_pc = UINT64_MAX, g_end_pc = UINT64_MAX;
 static struct kind_stats g_kinds[kMaxKinds];
 static int g_n_kinds;
 
+enum { kMaxSyms = 1024 };
+struct sym_count {
+  const char* name;
+  uint64_t count;
+};
+static bool g_in_region;
+static int g_profile_top; /* 0: no profile */
+static struct sym_count g_syms[kMaxSyms];
+static int g_n_syms;
+static struct sym_count g_sym_other = {"(other)", 0};
+
+/* Slot of a symbol name (QEMU's symbol strings live as long as the loaded ELF). */
+static struct sym_count* sym_slot(const char* name) {
+  if (name == NULL) name = "(no symbol)";
+  for (int i = 0; i < g_n_syms; i++) {
+    if (g_syms[i].name == name || strcmp(g_syms[i].name, name) == 0) return &g_syms[i];
+  }
+  if (g_n_syms == kMaxSyms) return &g_sym_other;
+  g_syms[g_n_syms].name = name;
+  return &g_syms[g_n_syms++];
+}
+
+static void on_insn_profile(unsigned int vcpu, void* u) {
+  (void)vcpu;
+  if (g_in_region) ((struct sym_count*)u)->count++;
+}
+
+static int by_count_desc(const void* a, const void* b) {
+  const struct sym_count *x = a, *y = b;
+  return x->count < y->count ? 1 : (x->count > y->count ? -1 : 0);
+}
+
 static void on_begin(unsigned int vcpu, void* u) {
   (void)vcpu;
   (void)u;
   g_begin = g_count;
+  g_in_region = true;
 }
 
 static void on_end(unsigned int vcpu, void* u) {
@@ -70,6 +107,7 @@ static void on_end(unsigned int vcpu, void* u) {
   (void)u;
   g_region = g_count - g_begin;
   g_region_valid = true;
+  g_in_region = false;
 }
 
 static void on_tag(unsigned int vcpu, void* u) {
@@ -117,6 +155,10 @@ static void tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb* tb) {
       }
     }
     qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &g_count, 1);
+    if (g_profile_top > 0) {
+      qemu_plugin_register_vcpu_insn_exec_cb(insn, on_insn_profile, QEMU_PLUGIN_CB_NO_REGS,
+                                             sym_slot(sym));
+    }
   }
 }
 
@@ -130,6 +172,14 @@ static void at_exit(qemu_plugin_id_t id, void* u) {
              s->name, (unsigned long long)s->n, (unsigned long long)s->sum,
              (unsigned long long)(s->n ? s->min : 0), (unsigned long long)s->max);
     qemu_plugin_outs(line);
+  }
+  if (g_profile_top > 0) {
+    qsort(g_syms, (size_t)g_n_syms, sizeof g_syms[0], by_count_desc);
+    for (int i = 0; i < g_n_syms && i < g_profile_top; i++) {
+      snprintf(line, sizeof line, "insncount: profile count=%llu sym=%.200s\n",
+               (unsigned long long)g_syms[i].count, g_syms[i].name);
+      qemu_plugin_outs(line);
+    }
   }
   snprintf(line, sizeof line, "insncount: total=%llu\n", (unsigned long long)g_count);
   qemu_plugin_outs(line);
@@ -145,6 +195,8 @@ __attribute__((visibility("default"))) int qemu_plugin_install(qemu_plugin_id_t 
       snprintf(k->name, sizeof k->name, "%s", argv[i] + 4);
       snprintf(k->symbol, sizeof k->symbol, "bench_tag_%s", argv[i] + 4);
       k->entry_pc = UINT64_MAX;
+    } else if (strncmp(argv[i], "profile=", 8) == 0) {
+      g_profile_top = atoi(argv[i] + 8);
     } else {
       fprintf(stderr, "insncount: unknown argument '%s'\n", argv[i]);
       return -1;

@@ -4,6 +4,7 @@ on the emulated Cortex-M4F and Cortex-M3 (QEMU has no cycle counter; a TCG plugi
 executed guest instructions, tests/bench/target/insncount.c, built here with the host cc).
 
   python3 tests/bench/target/target_bench.py [--presets cortex-m4 cortex-m3] [--no-build]
+                                             [--profile N] [--json OUT]
   python3 tests/bench/target/target_bench.py --selftest --build-dir build/cortex-m4
 
 Per preset it (re)builds the tree (cmake --preset P; cmake --build --preset P), reads the
@@ -50,9 +51,10 @@ def board_of(build_dir):
     return m.group(1)
 
 
-def run_counted(build_dir, plugin, elf, args=()):
-    """Runs elf under the plugin; returns {kind: (n, sum, min, max)} and the guest's output."""
-    tags = ",".join("tag=" + k for k in KINDS)
+def run_counted(build_dir, plugin, elf, args=(), profile=0):
+    """Runs elf under the plugin; returns {kind: (n, sum, min, max)}, the guest's output and
+    the profile [(count, symbol)] (empty unless profile > 0)."""
+    tags = ",".join("tag=" + k for k in KINDS) + (f",profile={profile}" if profile else "")
     proc = subprocess.run(
         [QEMU_RUN, "--machine", board_of(build_dir), "--plugin", f"{plugin},{tags}", elf,
          *args], capture_output=True, text=True, timeout=600)
@@ -64,7 +66,18 @@ def run_counted(build_dir, plugin, elf, args=()):
         stats[m.group(1)] = tuple(int(m.group(i)) for i in range(2, 6))
     if stats.get("calib", (0,))[0] < 1:
         sys.exit(f"{elf}: no calibration region counted:\n{proc.stderr}")
-    return stats, proc.stdout
+    prof = [(int(m.group(1)), m.group(2)) for m in
+            re.finditer(r"insncount: profile count=(\d+) sym=(\S+)", proc.stderr)]
+    return stats, proc.stdout, prof
+
+
+def demangle(names):
+    try:
+        out = subprocess.run(["c++filt"], input="\n".join(names), capture_output=True,
+                             text=True, check=True).stdout.splitlines()
+        return out if len(out) == len(names) else names
+    except (OSError, subprocess.CalledProcessError):
+        return names
 
 
 def corrected(stats, kind):
@@ -78,14 +91,14 @@ def corrected(stats, kind):
 
 def selftest(build_dir, plugin):
     elf = os.path.join(build_dir, "bin", "target_insncount_selftest.elf")
-    stats, _ = run_counted(build_dir, plugin, elf)
+    stats, _, _ = run_counted(build_dir, plugin, elf)
     n, mean, lo, hi = corrected(stats, "nop100")
     print(f"insncount self-test on {board_of(build_dir)}: {n} regions of 100 NOPs counted "
           f"min {lo} max {hi} (calib {stats['calib'][1]})")
     return 0 if n == 5 and lo == 100 and hi == 100 else 1
 
 
-def bench(preset, build_dir, plugin, do_build):
+def bench(preset, build_dir, plugin, do_build, profile):
     if do_build:
         if not os.path.exists(os.path.join(build_dir, "CMakeCache.txt")):
             subprocess.run(["cmake", "--preset", preset], cwd=ROOT, check=True,
@@ -98,7 +111,7 @@ def bench(preset, build_dir, plugin, do_build):
     replay = os.path.join(bindir, "target_golden_replay.elf")
     with open(os.path.join(bindir, "target_golden_replay.args"), encoding="utf-8") as f:
         replay_args = f.read().split()
-    stats, _ = run_counted(build_dir, plugin, replay, replay_args)
+    stats, _, prof = run_counted(build_dir, plugin, replay, replay_args, profile)
     rows = {k: corrected(stats, k) for k in ("held", "falling", "policy", "landed")}
     n_f, mean_f, _, _ = rows["falling"]
     n_p, mean_p, _, _ = rows["policy"]
@@ -112,7 +125,14 @@ def bench(preset, build_dir, plugin, do_build):
         print(f"[{preset}]   {kind:8s} n={n:5d} mean {mean:8.1f} min {lo:6d} max {hi:6d}")
     print(f"[{preset}]   whole fall (falling+policy ticks) mean {fall_mean:.1f} "
           f"(aim < {AIM_TICK}); policy max {rows['policy'][3]} (aim < {AIM_POLICY})")
-    return {"preset": preset, "size": size, "ticks": rows, "fall_mean": fall_mean}
+    if prof:
+        ticks = sum(r[0] for r in rows.values())
+        print(f"[{preset}] where Step() spends them (instructions per tick over all {ticks} "
+              f"ticks, top {len(prof)} functions):")
+        for (count, _), name in zip(prof, demangle([p[1] for p in prof])):
+            print(f"[{preset}]   {count / max(1, ticks):8.1f}  {name[:90]}")
+    return {"preset": preset, "size": size, "ticks": rows, "fall_mean": fall_mean,
+            "profile": prof}
 
 
 def main():
@@ -122,12 +142,14 @@ def main():
     ap.add_argument("--selftest", action="store_true")
     ap.add_argument("--build-dir", help="with --selftest: the cross build tree")
     ap.add_argument("--json", help="write the figures to this file")
+    ap.add_argument("--profile", type=int, default=0, metavar="N",
+                    help="also print the N functions Step() spends most instructions in")
     args = ap.parse_args()
     if args.selftest:
         build_dir = os.path.abspath(args.build_dir)
         return selftest(build_dir, build_plugin(os.path.join(build_dir, "bench")))
     plugin = build_plugin(os.path.join(ROOT, "build", "target-bench"))
-    results = [bench(p, os.path.join(ROOT, "build", p), plugin, not args.no_build)
+    results = [bench(p, os.path.join(ROOT, "build", p), plugin, not args.no_build, args.profile)
                for p in args.presets]
     if args.json:
         with open(args.json, "w", encoding="utf-8") as f:
