@@ -7,10 +7,11 @@
 # symbols; no float helpers on an FPU-less board) and prints the size/stack report
 # (toolchain/size_report.py, which also fails the build if the worst-case stack exceeds the
 # reserved stack). Figures land in bin/<name>.size.json for the benchmark script.
+# REPORT_ALWAYS: also print the report on every build, even when nothing relinked.
 include_guard(GLOBAL)
 
 function(felis_add_image name)
-  cmake_parse_arguments(ARG "" "CONSOLE" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "REPORT_ALWAYS" "CONSOLE" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_CONSOLE)
     set(ARG_CONSOLE semihost)
   endif()
@@ -43,11 +44,16 @@ function(felis_add_image name)
   if(FELIS_BOARD_HAS_FPU)
     set(report_args --fpu)
   endif()
+  set(report_cmd ${Python3_EXECUTABLE} ${FELIS_TOOLCHAIN_DIR}/size_report.py
+                 --elf $<TARGET_FILE:${name}> ${report_args}
+                 --json $<TARGET_FILE_DIR:${name}>/${name}.size.json --objects ${objects})
   add_custom_command(TARGET ${name} POST_BUILD
     COMMAND sh ${FELIS_TOOLCHAIN_DIR}/check_image.sh ${gate_args} $<TARGET_FILE:${name}>
-    COMMAND ${Python3_EXECUTABLE} ${FELIS_TOOLCHAIN_DIR}/size_report.py
-            --elf $<TARGET_FILE:${name}> ${report_args}
-            --json $<TARGET_FILE_DIR:${name}>/${name}.size.json --objects ${objects}
+    COMMAND ${report_cmd}
     COMMAND_EXPAND_LISTS
     VERBATIM)
+  if(ARG_REPORT_ALWAYS)
+    add_custom_target(${name}-size ALL COMMAND ${report_cmd} DEPENDS ${name}
+                      COMMENT "Size report of ${name}.elf" COMMAND_EXPAND_LISTS VERBATIM)
+  endif()
 endfunction()

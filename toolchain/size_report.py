@@ -171,6 +171,18 @@ def vector_handlers(elf, funcs):
     return sorted(faults), sorted(others)
 
 
+def short_names(names):
+    """Demangled names without parameter lists, for the one-line report (c++filt if present)."""
+    try:
+        out = subprocess.run(["c++filt"], input="\n".join(names), capture_output=True,
+                             text=True, check=True).stdout.splitlines()
+    except (OSError, subprocess.CalledProcessError):
+        return names
+    if len(out) != len(names):
+        return names
+    return [n.split("(")[0].replace("felis::", "") for n in out]
+
+
 def max_stack(root, graph, frame, memo, path, problems):
     if root in memo:
         return memo[root]
@@ -244,10 +256,12 @@ def main():
           f"{FLASH_BUDGET_B // 1024} KB), RAM {ram_b} B = data {data_b} + bss {bss_b} + stack "
           f"{stack_b} + heap {heap_b} ({100.0 * ram_b / RAM_BUDGET_B:.1f}% of "
           f"{RAM_BUDGET_B // 1024} KB)")
+    main_names = short_names(main_path[:8])
+    isr_names = short_names(isr_path)
     print(f"size: {name}: max stack {worst_b} B of {stack_b} reserved = main {main_depth} "
-          f"[{' > '.join(main_path[:8])}{' > ...' if len(main_path) > 8 else ''}] + ISR "
+          f"[{' > '.join(main_names)}{' > ...' if len(main_path) > 8 else ''}] + ISR "
           f"{isr_depth} (IRQ {irq_depth} + fault {fault_depth}, each incl. a {hw_frame} B hw frame) "
-          f"[{' > '.join(isr_path)}]")
+          f"[{' > '.join(isr_names)}]")
     used_est = sorted(n for n in estimated if n in set(main_path) | set(isr_path))
     if used_est:
         print(f"size: {name}: frames from prologue (no .ci): {', '.join(used_est[:8])}")

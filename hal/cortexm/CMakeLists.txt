@@ -60,7 +60,7 @@ add_custom_command(OUTPUT ${policy_src}
   COMMENT "Embedding the policy table into flash"
   VERBATIM)
 
-felis_add_image(felis-fw CONSOLE uart
+felis_add_image(felis-fw CONSOLE uart REPORT_ALWAYS
   SOURCES app/felis_fw_main.cpp app/self_test.cpp ${policy_src}
   LIBS felis_firmware)
 target_include_directories(felis-fw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app)
