@@ -15,7 +15,8 @@ add_library(felis_cortexm OBJECT
 target_include_directories(felis_cortexm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(felis_cortexm PRIVATE FELIS_BOARD_NAME="${FELIS_BOARD}"
                            FELIS_BOARD_HAS_FPU=${FELIS_BOARD_HAS_FPU})
-target_link_libraries(felis_cortexm PUBLIC felis_hal PRIVATE felis_warnings)
+# felis_can_codec: the frame type of the CAN port seam (firmware/can).
+target_link_libraries(felis_cortexm PUBLIC felis_hal felis_can_codec PRIVATE felis_warnings)
 
 foreach(console semihost uart)
   add_library(felis_cortexm_console_${console} OBJECT src/console_${console}.cpp)

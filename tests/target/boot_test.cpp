@@ -59,7 +59,7 @@ int main() {
   check.Expect(now_us >= 5000u && now_us < 5000u + 1000u * 1000u, "NowUs() counts microseconds");
   SysTickTimeBase::Stop();
 
-  CanFrame frame{};
+  felis::can::Frame frame{};
   check.Expect(!CanPortInit(1'000'000u), "MPS2 has no CAN controller (null port)");
   check.Expect(!CanPortSend(frame) && !CanPortReceive(&frame), "null CAN port moves no frames");
 

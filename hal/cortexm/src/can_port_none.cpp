@@ -8,10 +8,10 @@ namespace felis::hal::cortexm {
 bool CanPortInit(uint32_t /*bitrate_bps*/) {
   return false;
 }
-bool CanPortSend(const CanFrame& /*frame*/) {
+bool CanPortSend(const can::Frame& /*frame*/) {
   return false;
 }
-bool CanPortReceive(CanFrame* /*frame*/) {
+bool CanPortReceive(can::Frame* /*frame*/) {
   return false;
 }
 
