@@ -4,6 +4,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET64 REQUIRED IMPORTED_TARGET bullet-float64)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
 
 add_library(felis_sim STATIC
   src/robot_params.cpp
@@ -13,9 +14,17 @@ add_library(felis_sim STATIC
   src/imu_model.cpp
   src/plant.cpp
   src/open_loop.cpp
-  src/trace.cpp)
+  src/trace.cpp
+  src/policy_file.cpp
+  src/closed_loop.cpp
+  src/sarsa.cpp
+  src/trainer.cpp)
 target_include_directories(felis_sim PUBLIC include)
 target_compile_definitions(felis_sim PRIVATE FELIS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(felis_sim
-  PUBLIC Eigen3::Eigen felis_hal
-  PRIVATE PkgConfig::BULLET64 nlohmann_json::nlohmann_json felis_warnings)
+  PUBLIC Eigen3::Eigen felis_hal felis_hal_sim felis_firmware
+  PRIVATE PkgConfig::BULLET64 nlohmann_json::nlohmann_json felis_warnings Threads::Threads)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/CMakeLists.txt)
+  add_subdirectory(mujoco)  # felis_mujoco: the MuJoCo copy for cross-engine tests (owner: mj)
+endif()

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "felis/sim/closed_loop.hpp"
 #include "felis/sim/open_loop.hpp"
 #include "felis/sim/trace.hpp"
 
@@ -16,7 +17,7 @@ namespace {
 struct DropOptions {
   double psi0_deg = 180.0, theta0_deg = 0.0;
   double height_m = -1, gravity_m_s2 = -1, dt_s = -1;  // < 0: from the parameter file
-  std::string actions, trace_path;
+  std::string actions, trace_path, policy;
   uint64_t seed = 1;
   bool json = false;
 };
@@ -76,6 +77,9 @@ Runner AddDropCommand(CLI::App& app, const CommonOptions& common) {
   app.add_option("--actions", o->actions,
                  "open-loop action indices 0..24, comma separated, one per policy period (0.1 s); "
                  "the last is held. Without it the servos hold neutral (the unlearned robot)");
+  app.add_option("--policy", o->policy,
+                 "fly the firmware controller with this table: paper, extended or a file")
+      ->excludes(app.get_option("--actions"));
   app.add_option("--seed", o->seed, "seed of the IMU bias and noise")->capture_default_str();
   app.add_option("--trace", o->trace_path, "write the 1 kHz time series as CSV to this file");
   app.add_flag("--json", o->json, "print the landing as one JSON object");
@@ -92,7 +96,17 @@ Runner AddDropCommand(CLI::App& app, const CommonOptions& common) {
     sim::PlantObserver observer;
     if (trace) observer = [&trace](const sim::Plant& p) { sim::WriteTraceRow(p, *trace); };
     const sim::DropSetup setup{o->psi0_deg, o->theta0_deg, o->seed};
-    const sim::LandingReport r = sim::RunOpenLoopDrop(params, setup, actions, observer);
+    sim::LandingReport r;
+    if (o->policy.empty()) {
+      r = sim::RunOpenLoopDrop(params, setup, actions, observer);
+    } else {
+      const sim::Policy policy = sim::LoadPolicy(o->policy, params);
+      r = sim::FlyClosedLoop(params, setup, policy,
+                             [&](const sim::Plant& p, const fw::TickOutputs&) {
+                               if (observer) observer(p);
+                             })
+              .landing;
+    }
     if (trace && !trace->flush()) throw std::runtime_error(o->trace_path + ": write failed");
     if (o->json) {
       nlohmann::json j = {{"landed", r.landed},

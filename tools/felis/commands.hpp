@@ -16,5 +16,7 @@ struct CommonOptions {
 
 Runner AddDropCommand(CLI::App& app, const CommonOptions& common);
 Runner AddParamsCommand(CLI::App& app, const CommonOptions& common);
+Runner AddTrainCommand(CLI::App& app, const CommonOptions& common);
+Runner AddEvalCommand(CLI::App& app, const CommonOptions& common);
 
 }  // namespace felis::tools

@@ -21,6 +21,10 @@ int main(int argc, char** argv) {
   auto add = [&](CLI::App* sub, felis::tools::Runner run) { runners[sub] = std::move(run); };
   CLI::App* drop = app.add_subcommand("drop", "drop the robot once and print the landing");
   add(drop, felis::tools::AddDropCommand(*drop, common));
+  CLI::App* train = app.add_subcommand("train", "learn a policy with Sarsa in the plant");
+  add(train, felis::tools::AddTrainCommand(*train, common));
+  CLI::App* eval = app.add_subcommand("eval", "fly a policy from many initial conditions");
+  add(eval, felis::tools::AddEvalCommand(*eval, common));
   CLI::App* params =
       app.add_subcommand("params", "print the robot parameter schema or check a file");
   add(params, felis::tools::AddParamsCommand(*params, common));

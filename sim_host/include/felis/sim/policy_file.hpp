@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: MIT
+// Policy tables on the host: export a float Q-table into the firmware's quantized format
+// (firmware/include/felis/fw/qtable.hpp), and load one for flight with errors a person can act
+// on. "paper" and "extended" name the committed default policies under config/policies/.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "felis/fw/qtable.hpp"
+#include "felis/sim/robot_params.hpp"
+
+namespace felis::sim {
+
+struct Policy {
+  std::vector<uint8_t> bytes;  // the validated file image (the controller reads it in place)
+  fw::QTable table;            // points into bytes: do not copy a Policy, move it
+  std::string origin;          // file path
+};
+
+// Resolves "paper" / "extended" to the committed files, anything else is a path.
+std::string PolicyPath(const std::string& name_or_path);
+
+// Reads, validates (magic, CRC, dimensions) and checks that the table fits this robot: two
+// servos with the robot's action levels. Throws std::runtime_error naming the file and fault.
+Policy LoadPolicy(const std::string& name_or_path, const RobotParams& params);
+Policy PolicyFromBytes(std::vector<uint8_t> bytes, const std::string& origin,
+                       const RobotParams& params);
+
+// Quantizes q (num_states x num_actions, row-major) to int16 with one scale, preserving each
+// row's argmax (ties in the float table stay ties only if exactly equal).
+std::vector<uint8_t> ExportPolicy(const fw::StateSpace& space, const std::vector<double>& q,
+                                  const ControllerParams& controller);
+
+const char* QTableErrorName(fw::QTableError error);
+
+}  // namespace felis::sim

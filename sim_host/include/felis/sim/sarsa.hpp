@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: MIT
+// Tabular Sarsa (Sutton & Barto, 2nd ed., sec. 6.4) over the firmware's own state index: the
+// learner explores through fw::ActionSelector, so it sees exactly the state the flying
+// controller computes from raw IMU counts. Reward only at landing (the paper's critic):
+//   R = 1 - (|psi| + |theta| + tilt) / 270 deg, + 0.5 if on its feet.
+//
+// Determinism with threads: episodes run in rounds of `batch` episodes that all read the
+// table as it was at the round's start; their updates are then applied in episode order. The
+// result depends on the seed and the batch size, not on the number of threads.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "felis/fw/state.hpp"
+#include "felis/sim/plant.hpp"
+#include "felis/sim/posture.hpp"
+
+namespace felis::sim {
+
+struct SarsaConfig {
+  double alpha = 0.1;          // step size
+  double gamma = 0.98;         // discount per policy period (0.1 s)
+  double epsilon_start = 0.3;  // exploration, decaying linearly...
+  double epsilon_end = 0.02;   // ...to this at the last episode
+  int episodes = 6000;
+  int batch = 4;  // episodes per round (see above)
+  uint64_t seed = 1;
+};
+
+struct EpisodeResult {
+  double psi0_deg, theta0_deg;
+  double reward;
+  LandingReport landing;
+  double epsilon;
+};
+
+double LandingReward(const LandingReport& landing);
+
+// The table being learnt: num_states x num_actions doubles, row-major, zero-initialised.
+struct QFunction {
+  fw::StateSpace space;
+  uint32_t num_states = 0;
+  uint16_t num_actions = 0;
+  std::vector<double> q;
+  double& at(uint32_t s, uint16_t a) { return q[size_t{s} * num_actions + a]; }
+  double at(uint32_t s, uint16_t a) const { return q[size_t{s} * num_actions + a]; }
+  uint16_t Greedy(uint32_t s) const;  // lowest index among ties, as the firmware
+};
+
+QFunction MakeQFunction(const fw::StateSpace& space, int num_actions);
+
+// One (state, action) decision of an episode.
+struct Step {
+  uint32_t state;
+  uint16_t action;
+};
+
+// Applies one episode's Sarsa updates in time order.
+void SarsaUpdate(const SarsaConfig& cfg, const std::vector<Step>& steps, double reward,
+                 QFunction* q);
+
+double EpsilonAt(const SarsaConfig& cfg, int episode);
+
+// Seed of episode i: independent streams for exploration, initial state and IMU noise.
+uint64_t EpisodeSeed(uint64_t seed, int episode);
+
+}  // namespace felis::sim

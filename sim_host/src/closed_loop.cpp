@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: MIT
+#include "felis/sim/closed_loop.hpp"
+
+#include <stdexcept>
+
+#include "felis/hal/runner.hpp"
+#include "felis/hal/sim/sim_board.hpp"
+
+namespace felis::sim {
+
+Flight FlyClosedLoop(const RobotParams& params, const DropSetup& setup, const fw::QTable& table,
+                     const uint8_t* table_bytes, size_t table_size, const FlightObserver& observer,
+                     fw::ActionSelector* selector) {
+  (void)table;
+  fw::Controller controller(fw::DefaultControllerConfig());
+  controller.SetActionSelector(selector);
+  const fw::QTableError err = controller.Start(table_bytes, table_size);
+  if (err != fw::QTableError::kOk) {
+    throw std::runtime_error(std::string("controller refused the table: ") + QTableErrorName(err));
+  }
+  hal::sim::SimBoard board;
+  hal::Runner<hal::sim::SimBoard> runner(board, controller);
+  Plant plant(params, setup);
+  Flight flight;
+  const uint32_t period_us = 1000000u / static_cast<uint32_t>(params.imu.rate_hz);
+  const uint32_t policy_ticks = controller.config().policy_period_ticks;
+  for (uint32_t tick = 0; !plant.done(); ++tick) {
+    const uint32_t now_us = tick * period_us;
+    board.SetTimeUs(now_us);
+    fw::ImuSample imu;
+    for (int i = 0; i < 3; ++i) {
+      imu.gyro_raw[i] = plant.imu().gyro[i];
+      imu.accel_raw[i] = plant.imu().accel[i];
+    }
+    imu.timestamp_us = now_us;
+    board.PushImu(imu);
+    for (int j = 0; j < fw::kNumServos; ++j) {
+      const ServoFeedback fb = plant.servo_feedback(j);
+      board.PushServoFeedback(j, fb.angle_rad, fb.velocity_rad_s, now_us);
+    }
+    const fw::TickOutputs& out = runner.Tick();
+    for (int j = 0; j < fw::kNumServos; ++j) {
+      fw::ServoCommand cmd;
+      if (board.TakeCommand(j, &cmd))
+        plant.SetServoCommand(j, hal::sim::SimBoard::CommandRadS(cmd));
+    }
+    if (out.telemetry.phase == fw::Phase::kFalling &&
+        (tick - controller.release_tick()) % policy_ticks == 0) {
+      flight.released = true;
+      flight.decisions.push_back({plant.time_s(), out.telemetry.state_index, out.telemetry.action});
+    }
+    plant.StepImuPeriod();
+    if (observer) observer(plant, out);
+  }
+  flight.landing = plant.landing();
+  flight.final_phase = controller.phase();
+  return flight;
+}
+
+}  // namespace felis::sim

@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: MIT
+#include "felis/sim/sarsa.hpp"
+
+#include <cmath>
+
+namespace felis::sim {
+
+double LandingReward(const LandingReport& landing) {
+  if (!landing.landed) return -1.0;
+  const double r =
+      1.0 - (std::fabs(landing.psi_deg) + std::fabs(landing.theta_deg) + landing.tilt_deg) / 270.0;
+  return r + (landing.on_feet ? 0.5 : 0.0);
+}
+
+uint16_t QFunction::Greedy(uint32_t s) const {
+  uint16_t best = 0;
+  for (uint16_t a = 1; a < num_actions; ++a) {
+    if (at(s, a) > at(s, best)) best = a;
+  }
+  return best;
+}
+
+QFunction MakeQFunction(const fw::StateSpace& space, int num_actions) {
+  QFunction f;
+  f.space = space;
+  f.num_states = fw::NumStates(space);
+  f.num_actions = static_cast<uint16_t>(num_actions);
+  f.q.assign(size_t{f.num_states} * f.num_actions, 0.0);
+  return f;
+}
+
+void SarsaUpdate(const SarsaConfig& cfg, const std::vector<Step>& steps, double reward,
+                 QFunction* q) {
+  for (size_t t = 0; t < steps.size(); ++t) {
+    double& v = q->at(steps[t].state, steps[t].action);
+    const double target =
+        t + 1 < steps.size() ? cfg.gamma * q->at(steps[t + 1].state, steps[t + 1].action) : reward;
+    v += cfg.alpha * (target - v);
+  }
+}
+
+double EpsilonAt(const SarsaConfig& cfg, int episode) {
+  const double f = cfg.episodes > 1 ? static_cast<double>(episode) / (cfg.episodes - 1) : 1.0;
+  return cfg.epsilon_start + (cfg.epsilon_end - cfg.epsilon_start) * std::min(1.0, f);
+}
+
+uint64_t EpisodeSeed(uint64_t seed, int episode) {
+  // splitmix64 of (seed, episode): well-mixed, reproducible streams.
+  uint64_t z = seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(episode) + 1;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+}  // namespace felis::sim

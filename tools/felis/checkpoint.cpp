@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: MIT
+#include "checkpoint.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "felis/fw/qtable.hpp"
+
+namespace felis::tools {
+
+void WriteFileAtomic(const std::string& path, const std::string& bytes) {
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw std::runtime_error(tmp + ": cannot write: " + std::strerror(errno));
+  size_t off = 0;
+  while (off < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + off, bytes.size() - off);
+    if (n <= 0) {
+      ::close(fd);
+      throw std::runtime_error(tmp + ": write failed: " + std::strerror(errno));
+    }
+    off += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    throw std::runtime_error(tmp + ": flush failed: " + std::strerror(errno));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    throw std::runtime_error(path + ": rename failed: " + std::strerror(errno));
+  }
+}
+
+std::string LearningCsv(const std::vector<felis::sim::EpisodeResult>& history) {
+  std::ostringstream out;
+  out << "episode,psi0_deg,theta0_deg,epsilon,reward,landed,on_feet,psi_deg,theta_deg,tilt_deg\n";
+  char line[256];
+  for (size_t i = 0; i < history.size(); ++i) {
+    const auto& r = history[i];
+    std::snprintf(line, sizeof line, "%zu,%.17g,%.17g,%.17g,%.17g,%d,%d,%.17g,%.17g,%.17g\n", i,
+                  r.psi0_deg, r.theta0_deg, r.epsilon, r.reward, r.landing.landed ? 1 : 0,
+                  r.landing.on_feet ? 1 : 0, r.landing.psi_deg, r.landing.theta_deg,
+                  r.landing.tilt_deg);
+    out << line;
+  }
+  return out.str();
+}
+
+namespace {
+
+nlohmann::json ConfigJson(const std::string& mode, const felis::sim::SarsaConfig& c) {
+  return {{"mode", mode},
+          {"alpha", c.alpha},
+          {"gamma", c.gamma},
+          {"epsilon_start", c.epsilon_start},
+          {"epsilon_end", c.epsilon_end},
+          {"episodes", c.episodes},
+          {"batch", c.batch},
+          {"seed", c.seed}};
+}
+
+}  // namespace
+
+void SaveCheckpoint(const std::string& dir, const CheckpointMeta& meta,
+                    const felis::sim::QFunction& q,
+                    const std::vector<felis::sim::EpisodeResult>& history) {
+  std::string table(q.q.size() * sizeof(double), '\0');
+  std::memcpy(table.data(), q.q.data(), table.size());  // host is little-endian (x86-64, arm64)
+  const uint32_t crc =
+      felis::fw::Crc32(reinterpret_cast<const uint8_t*>(table.data()), table.size());
+  WriteFileAtomic(dir + "/learning.csv", LearningCsv(history));
+  WriteFileAtomic(dir + "/q.f64", table);
+  nlohmann::json j = ConfigJson(meta.mode, meta.cfg);
+  j["episodes_done"] = meta.episodes_done;
+  j["num_states"] = q.num_states;
+  j["num_actions"] = q.num_actions;
+  j["q_crc32"] = crc;
+  j["format"] = "felis-checkpoint-1";
+  WriteFileAtomic(dir + "/checkpoint.json", j.dump(2) + "\n");  // last: it commits the others
+}
+
+CheckpointMeta LoadCheckpoint(const std::string& dir, felis::sim::QFunction* q,
+                              std::vector<felis::sim::EpisodeResult>* history) {
+  const std::string meta_path = dir + "/checkpoint.json";
+  std::ifstream in(meta_path);
+  if (!in) throw std::runtime_error(meta_path + ": no checkpoint to resume from");
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || j.value("format", "") != "felis-checkpoint-1") {
+    throw std::runtime_error(meta_path + ": not a felis checkpoint (corrupt?)");
+  }
+  CheckpointMeta m;
+  try {
+    m.mode = j.at("mode").get<std::string>();
+    m.cfg.alpha = j.at("alpha").get<double>();
+    m.cfg.gamma = j.at("gamma").get<double>();
+    m.cfg.epsilon_start = j.at("epsilon_start").get<double>();
+    m.cfg.epsilon_end = j.at("epsilon_end").get<double>();
+    m.cfg.episodes = j.at("episodes").get<int>();
+    m.cfg.batch = j.at("batch").get<int>();
+    m.cfg.seed = j.at("seed").get<uint64_t>();
+    m.episodes_done = j.at("episodes_done").get<int>();
+    if (j.at("num_states").get<uint32_t>() != q->num_states ||
+        j.at("num_actions").get<uint32_t>() != q->num_actions) {
+      throw std::runtime_error("table shape differs from this mode's");
+    }
+    const std::string qpath = dir + "/q.f64";
+    std::ifstream qin(qpath, std::ios::binary);
+    std::string table((std::istreambuf_iterator<char>(qin)), std::istreambuf_iterator<char>());
+    if (table.size() != q->q.size() * sizeof(double))
+      throw std::runtime_error("q.f64 has the wrong size");
+    if (felis::fw::Crc32(reinterpret_cast<const uint8_t*>(table.data()), table.size()) !=
+        j.at("q_crc32").get<uint32_t>()) {
+      throw std::runtime_error("q.f64 CRC mismatch");
+    }
+    std::memcpy(q->q.data(), table.data(), table.size());
+    // The learning curve up to the checkpoint.
+    std::ifstream csv(dir + "/learning.csv");
+    std::string line;
+    std::getline(csv, line);
+    history->clear();
+    while (std::getline(csv, line) && static_cast<int>(history->size()) < m.episodes_done) {
+      felis::sim::EpisodeResult r{};
+      size_t idx = 0;
+      int landed = 0, on_feet = 0;
+      if (std::sscanf(line.c_str(), "%zu,%lf,%lf,%lf,%lf,%d,%d,%lf,%lf,%lf", &idx, &r.psi0_deg,
+                      &r.theta0_deg, &r.epsilon, &r.reward, &landed, &on_feet, &r.landing.psi_deg,
+                      &r.landing.theta_deg, &r.landing.tilt_deg) != 10 ||
+          idx != history->size()) {
+        throw std::runtime_error("learning.csv line " + std::to_string(history->size() + 2) +
+                                 " is malformed");
+      }
+      r.landing.landed = landed != 0;
+      r.landing.on_feet = on_feet != 0;
+      history->push_back(r);
+    }
+    if (static_cast<int>(history->size()) != m.episodes_done) {
+      throw std::runtime_error("learning.csv is shorter than the checkpoint");
+    }
+  } catch (const std::exception& e) {
+    throw std::runtime_error(dir + ": cannot resume: " + e.what());
+  }
+  return m;
+}
+
+}  // namespace felis::tools

@@ -1,0 +1,133 @@
+// SPDX-License-Identifier: MIT
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <thread>
+
+#include "checkpoint.hpp"
+#include "commands.hpp"
+#include "felis/sim/trainer.hpp"
+#include "progress.hpp"
+
+namespace felis::tools {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnSignal(int) {
+  g_stop = true;
+}
+
+struct TrainOptions {
+  std::string mode = "paper";
+  int episodes = -1;
+  uint64_t seed = 1;
+  int threads = 0;
+  std::string out_dir = "out/train-paper";
+  std::string resume_dir;
+  double checkpoint_s = 10.0;
+};
+
+void EnsureDirectory(const std::string& dir) {
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) == 0) {
+    if (!S_ISDIR(st.st_mode)) throw std::runtime_error(dir + ": exists and is not a directory");
+  } else if (::mkdir(dir.c_str(), 0755) != 0) {
+    throw std::runtime_error(dir + ": cannot create directory");
+  }
+  if (::access(dir.c_str(), W_OK) != 0) throw std::runtime_error(dir + ": not writable");
+}
+
+}  // namespace
+
+Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
+  auto o = std::make_shared<TrainOptions>();
+  app.add_option("--mode", o->mode, "paper: the seed paper's Sarsa (psi x theta, from 180 deg)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"paper"}));
+  app.add_option("--episodes", o->episodes, "episodes to train (default 6000)")
+      ->check(CLI::Range(1, 10000000));
+  app.add_option("--seed", o->seed, "training seed")->capture_default_str();
+  app.add_option("--threads", o->threads,
+                 "worker threads (default: all cores); the result "
+                 "does not depend on it")
+      ->check(CLI::Range(0, 256));
+  app.add_option("--out", o->out_dir, "output directory: policy.qtab, learning.csv, checkpoint")
+      ->capture_default_str();
+  app.add_option("--resume", o->resume_dir, "continue the interrupted run in this directory");
+  app.add_option("--checkpoint-every", o->checkpoint_s, "seconds between checkpoints")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 3600.0));
+  return [&common, o]() {
+    const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
+    sim::SarsaConfig cfg;
+    cfg.seed = o->seed;
+    if (o->episodes > 0) cfg.episodes = o->episodes;
+    const fw::StateSpace space = fw::PaperStateSpace();
+    auto sampler = [](uint64_t) { return sim::PostureDeg{180.0, 0.0}; };
+    std::string dir = o->out_dir;
+    sim::Trainer trainer(params, cfg, space, sampler);
+    if (!o->resume_dir.empty()) {
+      dir = o->resume_dir;
+      sim::QFunction q = trainer.q();
+      std::vector<sim::EpisodeResult> history;
+      const CheckpointMeta meta = LoadCheckpoint(dir, &q, &history);
+      if (meta.mode != o->mode) {
+        throw std::runtime_error(dir + ": checkpoint is of mode " + meta.mode);
+      }
+      trainer = sim::Trainer(params, meta.cfg, space, sampler);
+      trainer.Restore(std::move(q), std::move(history));
+      std::fprintf(stderr, "resuming %s at episode %d of %d\n", dir.c_str(), meta.episodes_done,
+                   meta.cfg.episodes);
+    }
+    EnsureDirectory(dir);
+    const int threads = o->threads > 0
+                            ? o->threads
+                            : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+    const CheckpointMeta meta{o->mode, trainer.config(), 0};
+    auto save = [&]() {
+      CheckpointMeta m = meta;
+      m.episodes_done = trainer.episodes_done();
+      SaveCheckpoint(dir, m, trainer.q(), trainer.history());
+    };
+    Progress progress("train", trainer.config().episodes, trainer.episodes_done());
+    auto last_save = std::chrono::steady_clock::now();
+    while (!trainer.finished() && !g_stop) {
+      trainer.RunRound(threads);
+      const auto& h = trainer.history();
+      double recent = 0;
+      const size_t k = std::min<size_t>(h.size(), 100);
+      for (size_t i = h.size() - k; i < h.size(); ++i) recent += h[i].landing.tilt_deg;
+      progress.Update(trainer.episodes_done(),
+                      "tilt(last 100) " +
+                          std::to_string(static_cast<int>(recent / static_cast<double>(k))) +
+                          " deg");
+      if (std::chrono::steady_clock::now() - last_save >
+          std::chrono::duration<double>(o->checkpoint_s)) {
+        save();
+        last_save = std::chrono::steady_clock::now();
+      }
+    }
+    save();
+    progress.Finish();
+    if (g_stop) {
+      std::fprintf(stderr,
+                   "interrupted at episode %d: checkpoint saved; continue with "
+                   "felis train --mode %s --resume %s\n",
+                   trainer.episodes_done(), o->mode.c_str(), dir.c_str());
+      return 130;
+    }
+    const std::vector<uint8_t> table = trainer.ExportTable();
+    WriteFileAtomic(dir + "/policy.qtab", std::string(table.begin(), table.end()));
+    std::printf("trained %d episodes -> %s/policy.qtab (%zu bytes), %s/learning.csv\n",
+                trainer.episodes_done(), dir.c_str(), table.size(), dir.c_str());
+    return 0;
+  };
+}
+
+}  // namespace felis::tools
