@@ -147,11 +147,13 @@ const BulletFlight& DefaultFlight() {
 // Tolerance, 3 deg for each body's attitude at the end of the flight: the engines integrate the
 // same rigid-body model, so they differ by integration error only. MuJoCo (RK4, computed-torque
 // joint tracking) keeps L to ~1e-9 of the peak body momentum and follows the joints to < 0.1 deg.
-// Bullet's multibody step gains angular momentum dL (bounded below by 5 % of the peak body
-// momentum, 2.6 % measured at the default 0.2 ms step); a dL turns the whole robot at
-// I_sys^-1 dL, and over the 0.88 s flight, about the robot's long axis (I_sys ~ 6e-5 kg m^2),
-// 2.6 % is worth ~2 deg. The next test shows that this accounts for the whole difference.
-// A wrong sign, pivot, mass or inertia moves the end attitude by tens of degrees instead.
+// Bullet's multibody step gains angular momentum dL (asserted below 5 % of the peak body
+// momentum; 2.6 % measured at the default 0.2 ms step, 2.6e-5 kg m^2/s). A dL turns the whole
+// robot at I_sys^-1 dL, I_sys's smallest moment being 5e-5 kg m^2 (straight) to 1.7e-4 (bent),
+// about the long axis; Bullet's dL(t) integrated that way over its flight is 2.1 deg, and the
+// next test shows it accounts for the whole difference (2.2 deg). 3 deg is that plus margin for
+// the drift's run-to-run and step-to-step variation; a wrong hinge sign, pivot, mass or inertia
+// moves the end attitude by tens of degrees (the whole effect is 90 deg).
 TEST(CrossEngine, BendAndSweepRollsTheBodyAndMujocoAgrees) {
   const RobotParams p = DefaultRobotParams();
   const BulletFlight& f = DefaultFlight();
@@ -205,9 +207,9 @@ TEST(CrossEngine, BendAndSweepRollsTheBodyAndMujocoAgrees) {
 // own flight (I_sys and L as Bullet reports them) it predicts the rotation from MuJoCo's attitude
 // to Bullet's, to first order. Residual bound 0.25 deg: the joint tracking error (< 0.1 deg) plus
 // the second-order term (~(2 deg)^2 in radians, 0.07 deg), with margin.
-TEST(CrossEngine, AttitudeDifferenceIsBulletsMomentumDrift) {
-  const BulletFlight& f = DefaultFlight();
-  ASSERT_GT(f.states.size(), 500u);
+// Returns the size (deg) of the drift-predicted rotation.
+double ExpectDifferenceIsDrift(const BulletFlight& f) {
+  EXPECT_GT(f.states.size(), 500u);
   const PlantState &first = f.states.front(), &last = f.states.back();
   Eigen::Vector3d predicted = Eigen::Vector3d::Zero();  // rotation vector, world axes, rad
   for (size_t k = 1; k < f.states.size(); ++k) {
@@ -228,9 +230,27 @@ TEST(CrossEngine, AttitudeDifferenceIsBulletsMomentumDrift) {
       predicted.x() * kDegPerRad, predicted.y() * kDegPerRad, predicted.z() * kDegPerRad,
       front.x() * kDegPerRad, front.y() * kDegPerRad, front.z() * kDegPerRad, rear.x() * kDegPerRad,
       rear.y() * kDegPerRad, rear.z() * kDegPerRad);
-  EXPECT_GT(predicted.norm() * kDegPerRad, 0.2);  // there is a drift to explain at this step
   EXPECT_LT((front - predicted).norm() * kDegPerRad, 0.25);
   EXPECT_LT((rear - predicted).norm() * kDegPerRad, 0.25);
+  return predicted.norm() * kDegPerRad;
+}
+
+TEST(CrossEngine, AttitudeDifferenceIsBulletsMomentumDrift) {
+  // At the default step there is a drift to explain (the 2.2 deg of the test above).
+  EXPECT_GT(ExpectDifferenceIsDrift(DefaultFlight()), 1.0);
+}
+
+// The same on another flight, so the agreement is not one trajectory's coincidence: from on its
+// side, pitched, with an irregular sequence through all four corners and the centre.
+TEST(CrossEngine, AttitudeDifferenceIsBulletsMomentumDriftOnAnotherFlight) {
+  const BulletFlight f =
+      FlyBullet(DefaultRobotParams(), {60.0, -10.0, 2}, {4, 20, 24, 0, 12, 3, 21, 9});
+  ASSERT_TRUE(f.landing.landed);
+  const double turned_deg =
+      AngleBetweenDeg(f.states.front().front_to_world, f.states.back().front_to_world);
+  std::printf("second flight: front body turned %.1f deg\n", turned_deg);
+  EXPECT_GT(turned_deg, 20.0);  // a real reorientation, not a still robot
+  ExpectDifferenceIsDrift(f);
 }
 
 }  // namespace
