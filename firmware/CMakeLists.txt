@@ -14,6 +14,7 @@ add_custom_command(
 add_custom_target(felis_firmware_constants DEPENDS ${FELIS_FW_CONSTANTS})
 
 add_library(felis_firmware STATIC
+  src/build_checks.cpp
   src/controller.cpp
   src/estimator.cpp
   src/fixed_math.cpp

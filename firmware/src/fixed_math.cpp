@@ -20,15 +20,8 @@ constexpr int32_t Asr(int32_t v, int n) {
   return v >> n;
 }
 
-int CountLeadingZeros64(uint64_t x) {
-  int n = 0;
-  if (x == 0) return 64;
-  while ((x & (uint64_t{1} << 63)) == 0) {
-    x <<= 1;
-    ++n;
-  }
-  return n;
-}
+// Leading zero bits of x (64 for 0); the GCC/Clang builtin is CLZ on Cortex-M3/M4.
+int CountLeadingZeros64(uint64_t x) { return x == 0 ? 64 : __builtin_clzll(x); }
 
 }  // namespace
 
@@ -79,34 +72,25 @@ BinaryAngle Atan2(int32_t y, int32_t x) {
   }
   // Normalise so max(|x|, |y|) is in [2^28, 2^29): room for the CORDIC gain (1.647 * sqrt 2).
   const int64_t ay = yl < 0 ? -yl : yl;
-  int64_t m = xl > ay ? xl : ay;
-  int shift = 0;
-  while (m >= (int64_t{1} << 29)) {
-    m >>= 1;
-    ++shift;
-  }
-  int lshift = 0;
-  while (m < (int64_t{1} << 28)) {
-    m <<= 1;
-    ++lshift;
-  }
+  const int64_t m = xl > ay ? xl : ay;  // > 0, <= 2^31
+  const int msb = 63 - CountLeadingZeros64(static_cast<uint64_t>(m));
+  const int shift = msb > 28 ? msb - 28 : 0;
+  const int lshift = msb < 28 ? 28 - msb : 0;
   int32_t xi =
       static_cast<int32_t>(shift > 0 ? xl / (int64_t{1} << shift) : xl * (int64_t{1} << lshift));
   int32_t yi =
       static_cast<int32_t>(shift > 0 ? yl / (int64_t{1} << shift) : yl * (int64_t{1} << lshift));
   uint32_t z = 0;
   for (int i = 0; i < kCordicIterations; ++i) {
-    const int32_t dx = Asr(yi, i);
-    const int32_t dy = Asr(xi, i);
-    if (yi > 0) {
-      xi += dx;
-      yi -= dy;
-      z += kAtanTable[i];
-    } else {
-      xi -= dx;
-      yi += dy;
-      z -= kAtanTable[i];
-    }
+    // Rotate toward y = 0: direction +1 while y > 0, else -1. Branch-free (the sign mask
+    // negates): no data-dependent branches, the same instruction count for every input.
+    const int32_t sm = -static_cast<int32_t>(yi <= 0);  // 0 or -1
+    const int32_t dx = (Asr(yi, i) ^ sm) - sm;
+    const int32_t dy = (Asr(xi, i) ^ sm) - sm;
+    const uint32_t um = static_cast<uint32_t>(sm);
+    xi += dx;
+    yi -= dy;
+    z += (kAtanTable[i] ^ um) - um;
   }
   return BinaryAngle::FromRaw(z + offset);
 }
@@ -123,18 +107,13 @@ SinCosQ30 SinCos(BinaryAngle a) {
   int32_t yi = 0;
   int32_t z = s;  // residual angle, |z| <= 2^30 + sum(table) fits int32
   for (int i = 0; i < kCordicIterations; ++i) {
-    const int32_t dx = Asr(yi, i);
-    const int32_t dy = Asr(xi, i);
-    const int32_t step = static_cast<int32_t>(kAtanTable[i]);
-    if (z >= 0) {
-      xi -= dx;
-      yi += dy;
-      z -= step;
-    } else {
-      xi += dx;
-      yi -= dy;
-      z += step;
-    }
+    // Rotate toward z = 0: direction +1 while z >= 0, else -1 (branch-free, as above).
+    const int32_t m = -static_cast<int32_t>(z < 0);  // 0 or -1
+    const int32_t dx = (Asr(yi, i) ^ m) - m;
+    const int32_t dy = (Asr(xi, i) ^ m) - m;
+    xi -= dx;
+    yi += dy;
+    z -= (static_cast<int32_t>(kAtanTable[i]) ^ m) - m;
   }
   constexpr int32_t kOne = 1 << 30;
   xi = xi > kOne ? kOne : (xi < -kOne ? -kOne : xi);
@@ -156,13 +135,11 @@ bool Normalize3(const int32_t v[3], Q30 out[3]) {
     for (int i = 0; i < 3; ++i) out[i] = Q30::FromRaw(0);
     return false;
   }
-  while (m >= (int64_t{1} << 30)) {
-    for (int64_t& c : w) c /= 2;
-    m >>= 1;
-  }
-  while (m < (int64_t{1} << 29)) {
-    for (int64_t& c : w) c *= 2;
-    m <<= 1;
+  const int msb = 63 - CountLeadingZeros64(static_cast<uint64_t>(m));  // m <= 2^31
+  if (msb > 29) {
+    for (int64_t& c : w) c /= int64_t{1} << (msb - 29);
+  } else {
+    for (int64_t& c : w) c *= int64_t{1} << (29 - msb);
   }
   const uint64_t n2 = static_cast<uint64_t>(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
   const int64_t inv_q59 = InvSqrtRaw(n2, 0, 59);  // 2^59 / |w| <= 2^30: never saturates

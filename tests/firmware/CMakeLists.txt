@@ -14,9 +14,9 @@ target_link_libraries(felis_fw_test_support PUBLIC felis_firmware PRIVATE felis_
 
 add_executable(felis_fw_tests
   fixed_test.cpp fixed_math_test.cpp state_test.cpp qtable_test.cpp pd_test.cpp
-  estimator_test.cpp controller_test.cpp golden_test.cpp)
+  estimator_test.cpp controller_test.cpp golden_test.cpp runner_test.cpp)
 target_include_directories(felis_fw_tests PRIVATE ${FELIS_FIXMATH_INCLUDE})
-target_link_libraries(felis_fw_tests PRIVATE felis_fw_test_support ${FELIS_FIXMATH_LIB}
+target_link_libraries(felis_fw_tests PRIVATE felis_fw_test_support felis_hal ${FELIS_FIXMATH_LIB}
                                              GTest::gtest_main felis_warnings)
 gtest_discover_tests(felis_fw_tests TEST_PREFIX "fw." PROPERTIES LABELS firmware)
 
