@@ -102,7 +102,7 @@ TEST(Telemetry, StatusLayoutAndRanges) {
   bad.data[2] = 4;  // no phase 4
   EXPECT_EQ(Decode(bad, &d), Status::kOutOfRange);
   bad = f;
-  bad.data[3] = 0x20;  // reserved flag bit
+  bad.data[3] = 0x40;  // reserved flag bit
   EXPECT_EQ(Decode(bad, &d), Status::kOutOfRange);
   bad = f;
   bad.dlc = 4;

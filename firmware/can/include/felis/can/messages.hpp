@@ -38,7 +38,8 @@ inline constexpr uint8_t kFaultServo1Stale = 1U << 1;
 inline constexpr uint8_t kFaultServo2Stale = 1U << 2;
 inline constexpr uint8_t kFaultBusDown = 1U << 3;      // interface down or bus-off
 inline constexpr uint8_t kFaultDecodeErrors = 1U << 4;  // decoder error counters increased
-inline constexpr uint8_t kFaultKnownMask = 0x1F;
+inline constexpr uint8_t kFaultController = 1U << 5;    // another firmware fault (e.g. bad table)
+inline constexpr uint8_t kFaultKnownMask = 0x3F;
 
 // 0x100, DLC 8: seq u16 | phase u8 | fault_flags u8 | time_ms u32.
 struct TelemetryStatus {

@@ -1,0 +1,13 @@
+# SPDX-License-Identifier: MIT
+# hal/socketcan: the Linux SocketCAN backend (CAN_RAW) and the candump -L logger.
+if(NOT TARGET felis_can_codec)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/firmware/can ${PROJECT_BINARY_DIR}/firmware/can)
+endif()
+add_library(felis_hal_socketcan STATIC
+  src/board.cpp
+  src/can_socket.cpp
+  src/candump_log.cpp
+  src/units.cpp)
+target_include_directories(felis_hal_socketcan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(felis_hal_socketcan PUBLIC felis_can_codec felis_hal felis_firmware
+                      PRIVATE felis_warnings)

@@ -1,0 +1,19 @@
+# SPDX-License-Identifier: MIT
+# HIL over vcan (ctest label hil): the test binaries run on a vcan0 of this machine's kernel if
+# it has CAN, otherwise inside a QEMU VM booting Debian's kernel (run_vcan.sh). Never skipped.
+if(NOT TARGET felis_hal_socketcan)
+  return()
+endif()
+add_executable(hil_socketcan_test hil_socketcan_test.cpp peer.cpp)
+target_include_directories(hil_socketcan_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hil_socketcan_test PRIVATE felis_hal_socketcan felis_warnings)
+
+add_executable(qemu_exit qemu_exit.c)
+target_link_libraries(qemu_exit PRIVATE felis_warnings)
+
+set(hil_dir ${CMAKE_CURRENT_BINARY_DIR}/vcan)
+add_test(NAME hil_vcan
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan.sh --work ${hil_dir}
+                 --qemu-exit $<TARGET_FILE:qemu_exit> -- $<TARGET_FILE:hil_socketcan_test>)
+set_tests_properties(hil_vcan PROPERTIES LABELS hil TIMEOUT 240
+                     ENVIRONMENT "FELIS_DBC=${PROJECT_SOURCE_DIR}/dbc/felis.dbc")

@@ -1,0 +1,114 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: MIT
+"""Checks one candump -L log from a felis run.
+
+1. python-can's LogReader (Debian's python3-can, /usr/bin/python3) reads every line;
+2. can-utils' log2asc converts it, with one ASC line per frame;
+3. every frame's ID and DLC are defined in the DBC, decoded with the DBC's own factor/offset
+   and bit layout (a small independent DBC reader here, not the C++ codec);
+4. if LOG's sibling LOG_commands.csv exists (what the controller asked for, in micro-SI), the
+   servo command frames in the log decode with the DBC's scaling to those commands, in order,
+   within half an LSB.
+Usage: check_logs.py --dbc felis.dbc --log run.log
+"""
+import argparse
+import csv
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+import can
+
+
+def parse_dbc(path):
+    msgs, cur = {}, None
+    bo = re.compile(r'^BO_ (\d+) (\w+): (\d+) (\w+)')
+    sg = re.compile(r'^ SG_ (\w+) : (\d+)\|(\d+)@([01])([+-]) \(([^,]+),([^)]+)\) '
+                    r'\[([^|]+)\|([^\]]+)\]')
+    for line in open(path):
+        m = bo.match(line)
+        if m:
+            cur = {'name': m.group(2), 'dlc': int(m.group(3)), 'signals': {}}
+            msgs[int(m.group(1))] = cur
+            continue
+        m = sg.match(line)
+        if m and cur is not None:
+            cur['signals'][m.group(1)] = dict(
+                start=int(m.group(2)), length=int(m.group(3)), intel=m.group(4) == '1',
+                signed=m.group(5) == '-', factor=float(m.group(6)), offset=float(m.group(7)),
+                min=float(m.group(8)), max=float(m.group(9)))
+    return msgs
+
+
+def raw_value(data, s):
+    if s['intel']:
+        v = int.from_bytes(bytes(data), 'little') >> s['start'] & ((1 << s['length']) - 1)
+    else:  # Motorola: start = MSB in DBC numbering; walk down through the bytes
+        v, bit = 0, s['start']
+        for _ in range(s['length']):
+            v = (v << 1) | ((data[bit // 8] >> (bit % 8)) & 1)
+            bit = bit - 1 if bit % 8 else bit + 15
+    if s['signed'] and v >> (s['length'] - 1):
+        v -= 1 << s['length']
+    return v
+
+
+def decode(msg, data):
+    return {n: raw_value(data, s) * s['factor'] + s['offset'] for n, s in msg['signals'].items()}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument('--dbc', required=True)
+    ap.add_argument('--log', required=True)
+    a = ap.parse_args()
+    dbc = parse_dbc(a.dbc)
+    frames = list(can.LogReader(a.log))
+    lines = sum(1 for ln in open(a.log) if ln.strip())
+    if not frames or len(frames) != lines:
+        sys.exit(f'FAIL python-can LogReader read {len(frames)} of {lines} lines of {a.log}')
+    with tempfile.NamedTemporaryFile(suffix='.asc') as asc:
+        subprocess.run(['log2asc', '-I', a.log, '-O', asc.name, 'vcan0'], check=True)
+        asc_frames = [ln for ln in open(asc.name) if re.match(r'^\s*\d+\.\d+\s+\d+\s+[0-9A-Fa-f]+x?\s+Rx', ln)]
+    if len(asc_frames) != len(frames):
+        sys.exit(f'FAIL log2asc wrote {len(asc_frames)} frames for {len(frames)}')
+    servo_cmds = []
+    for f in frames:
+        if f.is_error_frame:
+            continue
+        msg = dbc.get(f.arbitration_id)
+        if msg is None or f.dlc != msg['dlc']:
+            sys.exit(f'FAIL frame {f.arbitration_id:03X} dlc {f.dlc} not in the DBC as such')
+        sig = decode(msg, f.data)
+        for n, v in sig.items():
+            s = msg['signals'][n]
+            if not s['min'] - abs(s['factor']) <= v <= s['max'] + abs(s['factor']):
+                sys.exit(f'FAIL {msg["name"]}.{n} = {v} outside [{s["min"]}, {s["max"]}]')
+        if f.arbitration_id in (1, 2) and bytes(f.data[:7]) != b'\xff' * 7:
+            servo_cmds.append((f.arbitration_id, sig, msg))
+    checked = 0
+    csv_path = os.path.splitext(a.log)[0] + '_commands.csv'
+    if os.path.exists(csv_path):
+        rows = list(csv.DictReader(open(csv_path)))
+        if len(servo_cmds) < len(rows):
+            sys.exit(f'FAIL {len(rows)} commands logged by the controller, {len(servo_cmds)} on the bus')
+        for row, (node, sig, msg) in zip(rows, servo_cmds):
+            if int(row['servo']) != node:
+                sys.exit(f'FAIL command order: servo {row["servo"]} logged, {node} on the bus')
+            for col, name in (('position_urad', 'position'), ('velocity_urad_s', 'velocity'),
+                              ('kd_unm_s_per_rad', 'kd')):
+                want = int(row[col]) * 1e-6
+                s = msg['signals'][name]
+                lo, hi = s['offset'], s['offset'] + s['factor'] * ((1 << s['length']) - 1)
+                want = min(max(want, lo), hi)
+                if abs(sig[name] - want) > s['factor'] / 2 + 1e-9:
+                    sys.exit(f'FAIL servo {node} {name}: DBC decode {sig[name]} vs logged {want}')
+            checked += 1
+    print(f'log {os.path.basename(a.log)}: {len(frames)} frames read by python-can and log2asc, '
+          f'all in the DBC; {checked} servo commands match the controller log')
+
+
+if __name__ == '__main__':
+    main()
