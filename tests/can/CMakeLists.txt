@@ -46,3 +46,21 @@ if(FELIS_ARM_GXX)
                    ${PROJECT_SOURCE_DIR}/firmware/can ${CMAKE_CURRENT_BINARY_DIR}/cortexm)
   set_tests_properties(can_codec_cortexm3_build PROPERTIES LABELS can TIMEOUT 120)
 endif()
+
+# --- hal/socketcan parts that need no kernel CAN, and the candump log readers --------------
+if(TARGET felis_hal_socketcan)
+  add_executable(can_socketcan_host_test socketcan_host_test.cpp)
+  target_link_libraries(can_socketcan_host_test PRIVATE felis_hal_socketcan felis_warnings
+                        GTest::gtest_main)
+  gtest_discover_tests(can_socketcan_host_test PROPERTIES LABELS can)
+
+  add_executable(can_log_writer can_log_writer.cpp)
+  target_link_libraries(can_log_writer PRIVATE felis_hal_socketcan felis_warnings)
+  set(log_file ${CMAKE_CURRENT_BINARY_DIR}/readers/sweep.log)
+  add_test(NAME can_log_readers
+           COMMAND sh -c "mkdir -p \"$1\" && \"$2\" \"$3\" && /usr/bin/python3 \"$4\" --dbc \"$5\" --log \"$3\""
+                   can_log_readers ${CMAKE_CURRENT_BINARY_DIR}/readers $<TARGET_FILE:can_log_writer>
+                   ${log_file} ${PROJECT_SOURCE_DIR}/tests/hil/check_logs.py
+                   ${PROJECT_SOURCE_DIR}/dbc/felis.dbc)
+  set_tests_properties(can_log_readers PROPERTIES LABELS can TIMEOUT 60)
+endif()

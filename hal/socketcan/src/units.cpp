@@ -6,8 +6,8 @@ namespace {
 
 // 2 pi 1e6 2^8 = 1608495438.6 (urad per turn, Q8): |angle| <= 2^31 keeps the product < 2^62.
 constexpr int64_t kUradPerTurnQ8 = 1608495439;
-// 2^32 / (2 pi 1e6) 2^24 = 11468190711.1 (binary-angle units per urad, Q24).
-constexpr int64_t kBamPerUradQ24 = 11468190711;
+// 2^32 / (2 pi 1e6) 2^24 = 11468322278.4 (binary-angle units per urad, Q24).
+constexpr int64_t kBamPerUradQ24 = 11468322278;
 constexpr int32_t kUradClamp = 8000000;
 
 int64_t RoundShift(int64_t v, int s) {

@@ -1,0 +1,113 @@
+// SPDX-License-Identifier: MIT
+// The parts of hal/socketcan that need no kernel CAN: candump -L formatting, fw <-> MIT unit
+// conversions, the watchdog, and a socket on a missing interface failing cleanly.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <string>
+
+#include "felis/can/messages.hpp"
+#include "felis/can/mit.hpp"
+#include "felis/hal/socketcan/can_socket.hpp"
+#include "felis/hal/socketcan/candump_log.hpp"
+#include "felis/hal/socketcan/units.hpp"
+#include "felis/hal/socketcan/watchdog.hpp"
+
+namespace felis::hal::socketcan {
+namespace {
+
+std::string Line(int64_t ts_ns, const can::Frame& f, bool err = false) {
+  char buf[96];
+  const size_t n = FormatCandumpLine(ts_ns, "vcan0", f, err, buf, sizeof buf);
+  return std::string(buf, n);
+}
+
+TEST(Candump, StandardFrameLine) {
+  can::Frame f;
+  f.id = 0x1;
+  f.dlc = 8;
+  const uint8_t d[8] = {0x80, 0x00, 0x80, 0x00, 0x00, 0x00, 0x08, 0x0A};
+  for (int i = 0; i < 8; ++i) f.data[i] = d[i];
+  EXPECT_EQ(Line(1700000000123456789LL, f), "(1700000000.123456) vcan0 001#800080000000080A\n");
+}
+
+TEST(Candump, EmptyErrorAndExtendedFrames) {
+  can::Frame f;
+  f.id = 0x7F0;
+  f.dlc = 0;
+  EXPECT_EQ(Line(5000, f), "(0.000005) vcan0 7F0#\n");
+  can::Frame e;
+  e.id = 0x40;  // CAN_ERR_BUSOFF
+  e.dlc = 8;
+  EXPECT_EQ(Line(1000000000, e, true), "(1.000000) vcan0 20000040#0000000000000000\n");
+  can::Frame x;
+  x.id = 0x12345;
+  x.dlc = 1;
+  x.data[0] = 0xAB;
+  EXPECT_EQ(Line(0, x), "(0.000000) vcan0 00012345#AB\n");
+  char tiny[8];
+  EXPECT_EQ(FormatCandumpLine(0, "vcan0", f, false, tiny, sizeof tiny), 0U);
+}
+
+TEST(Units, AnglesAndRates) {
+  // 90 deg = pi/2 rad = 1570796.3 urad; -180 deg = -3141592.7 urad.
+  EXPECT_EQ(AngleToUrad(fw::BinaryAngle::FromRaw(0x40000000U)), 1570796);
+  EXPECT_EQ(AngleToUrad(fw::BinaryAngle::FromRaw(0x80000000U)), -3141593);
+  // 1 rad = 2^32 / (2 pi) = 683565275.6 binary-angle units.
+  EXPECT_EQ(UradToAngle(1000000).raw(), 683565276U);
+  EXPECT_EQ(UradToAngle(-1000000).raw(), 0U - 683565276U);
+  // 1 rad/s in Q16 = 65536; 1 urad/s = 0.0655 Q16 units.
+  EXPECT_EQ(Q16ToMicro(fw::Q16::FromRaw(65536)), 1000000);
+  EXPECT_EQ(Q16ToMicro(fw::Q16::FromRaw(-98304)), -1500000);
+  EXPECT_EQ(MicroToQ16(10470000).raw(), 686162);  // 10.47 * 65536 = 686161.9
+  EXPECT_EQ(MicroToQ16(-7).raw(), 0);
+}
+
+TEST(Units, VelocityModeCommandAndSafeOutput) {
+  fw::ServoCommand c;
+  c.enabled = true;
+  c.velocity_rad_s = fw::Q16::FromRaw(-131072);  // -2 rad/s
+  c.target = fw::BinaryAngle::FromRaw(0x40000000U);
+  can::MitCommand m = ToMitCommand(c, 20000);
+  EXPECT_EQ(m.velocity_urad_s, -2000000);
+  EXPECT_EQ(m.position_urad, 1570796);
+  EXPECT_EQ(m.kp_unm_per_rad, 0);
+  EXPECT_EQ(m.kd_unm_s_per_rad, 20000);
+  EXPECT_EQ(m.torque_unm, 0);
+  c.enabled = false;
+  m = ToMitCommand(c, 20000);
+  EXPECT_EQ(m.velocity_urad_s, 0);
+  EXPECT_EQ(m.kp_unm_per_rad, 0);
+}
+
+TEST(Units, ReplyToFeedback) {
+  const fw::ServoFeedback f = FromMitReply(can::MitReply{1, -1000000, 500000, 0}, 1234);
+  EXPECT_EQ(f.angle.raw(), 0U - 683565276U);
+  EXPECT_EQ(f.velocity_rad_s.raw(), 32768);
+  EXPECT_EQ(f.timestamp_us, 1234U);
+}
+
+TEST(Watchdog, TripsOnlyAfterTheTimeout) {
+  Watchdog w(10);
+  EXPECT_FALSE(w.Expired(1000));  // not started
+  w.Start(100);
+  EXPECT_FALSE(w.Expired(110));
+  EXPECT_TRUE(w.Expired(111));
+  w.Feed(111);
+  EXPECT_FALSE(w.Expired(121));
+  EXPECT_TRUE(w.Expired(122));
+}
+
+TEST(CanSocket, MissingInterfaceFailsCleanly) {
+  CanSocket s;
+  EXPECT_FALSE(s.Open("felisnone0", {}));
+  EXPECT_FALSE(s.error().empty());
+  EXPECT_EQ(s.Send(can::Encode(can::TelemetryBus{})), SendResult::kDown);
+  can::Frame f;
+  int64_t ts = 0;
+  EXPECT_EQ(s.Receive(&f, &ts, 0), RecvResult::kDown);
+  EXPECT_EQ(s.stats().tx_frames, 0U);
+}
+
+}  // namespace
+}  // namespace felis::hal::socketcan
