@@ -2,6 +2,7 @@
 // Cross-engine checks: the Bullet plant against an independent MuJoCo (RK4) copy built from the
 // same RobotModel. The falling-cat effect must be physics, not an artefact of one integrator.
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include <cmath>
 #include <cstdio>
@@ -110,6 +111,29 @@ TEST(MujocoModel, MassComAndInertiaMatchBulletAndTheBoxList) {
     EXPECT_LT(RelativeDifference(bullet.BulletInertiaAboutComWorld(), mj.InertiaAboutComWorld()),
               1e-9);
   }
+}
+
+// Gravity, step and integrator come from the parameters: released at rest with the hinges free,
+// the COM falls g t^2 / 2 (RK4 is exact for it) and nothing turns.
+TEST(MujocoModel, OptionsFromTheParameters) {
+  RobotParams p = DefaultRobotParams();
+  p.drop.gravity_m_s2 = 3.7;
+  MujocoOptions options;
+  options.timestep_s = 2.5e-4;
+  MujocoRobot mj(p, options);
+  EXPECT_EQ(mj.model()->opt.integrator, mjINT_RK4);
+  EXPECT_DOUBLE_EQ(mj.timestep_s(), 2.5e-4);
+  const Eigen::Quaterniond q0 = OrientationFromPosture(30.0, 20.0);
+  mj.SetRestPose(Eigen::Vector3d(0, 0, 2), q0, {0.4, -0.3});
+  const Eigen::Vector3d com0 = mj.ComWorldM();
+  for (int n = 0; n < 400; ++n) mj.Step();
+  const double t = mj.time_s();
+  EXPECT_NEAR(t, 0.1, 1e-12);
+  EXPECT_LT((mj.ComWorldM() - (com0 - Eigen::Vector3d(0, 0, 3.7 * t * t / 2))).norm(), 1e-9);
+  EXPECT_LT(AngleBetweenDeg(mj.front_to_world(), q0), 1e-6);
+  EXPECT_NEAR(mj.joint_rad()[0], 0.4, 1e-9);
+  EXPECT_NEAR(mj.joint_rad()[1], -0.3, 1e-9);
+  EXPECT_THROW(MujocoRobot(p, {2.5e-4, 4000.0}), std::invalid_argument);  // tracking too stiff
 }
 
 // Kinematics along a real flight: MuJoCo posed with Bullet's front attitude and joint angles
