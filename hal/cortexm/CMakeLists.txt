@@ -26,7 +26,7 @@ endforeach()
 
 # ---- The firmware image felis-fw.elf -------------------------------------------------------
 # The policy table embedded in flash, converted at build time (toolchain/embed_blob.py):
-#   1. -DFELIS_DEFAULT_POLICY=<table file> if given, else config/policy/default.fqtb (the
+#   1. -DFELIS_DEFAULT_POLICY=<table file> if given, else config/policies/paper.qtab (the
 #      trained default, issue 4) if committed;
 #   2. else the table of the firmware tests' golden fall (tests/data/golden_fall_180.bin
 #      carries the table the host ran it with);
@@ -38,8 +38,8 @@ set(policy_golden ${CMAKE_SOURCE_DIR}/tests/data/golden_fall_180.bin)
 set(embed_args)
 if(NOT FELIS_DEFAULT_POLICY STREQUAL "")
   set(policy_bin ${FELIS_DEFAULT_POLICY})
-elseif(EXISTS ${CMAKE_SOURCE_DIR}/config/policy/default.fqtb)
-  set(policy_bin ${CMAKE_SOURCE_DIR}/config/policy/default.fqtb)
+elseif(EXISTS ${CMAKE_SOURCE_DIR}/config/policies/paper.qtab)
+  set(policy_bin ${CMAKE_SOURCE_DIR}/config/policies/paper.qtab)
 elseif(EXISTS ${policy_golden})
   set(policy_bin ${policy_golden})
   set(embed_args --from-golden)

@@ -83,7 +83,6 @@ std::vector<uint8_t> ExportPolicy(const fw::StateSpace& space, const std::vector
                                   const ControllerParams& controller) {
   fw::QTableSpec spec;
   spec.space = space;
-  spec.value_type = fw::kValueInt16;
   spec.num_levels = static_cast<uint8_t>(controller.action_levels_deg.size());
   for (int s = 0; s < fw::kNumServos; ++s) {
     for (size_t l = 0; l < controller.action_levels_deg.size(); ++l) {
@@ -93,11 +92,27 @@ std::vector<uint8_t> ExportPolicy(const fw::StateSpace& space, const std::vector
   }
   double max_abs = 0;
   for (double v : q) max_abs = std::max(max_abs, std::fabs(v));
-  const double scale = max_abs > 0 ? max_abs / 32767.0 : 1.0;  // Q value per raw count
-  spec.scale_q16 = std::max<int32_t>(1, static_cast<int32_t>(std::lround(scale * 65536.0)));
+  const size_t actions = static_cast<size_t>(spec.num_levels) * spec.num_levels;
+  // int8 halves the flash a table needs; use it when it keeps every row's greedy action (the
+  // firmware breaks ties towards the lowest index, as QFunction::Greedy does), else int16.
   std::vector<int16_t> raws(q.size());
-  for (size_t i = 0; i < q.size(); ++i) {
-    raws[i] = static_cast<int16_t>(std::clamp<long>(std::lround(q[i] / scale), -32767, 32767));
+  for (const int limit : {127, 32767}) {
+    const double scale = max_abs > 0 ? max_abs / limit : 1.0;  // Q value per raw count
+    spec.value_type = limit == 127 ? fw::kValueInt8 : fw::kValueInt16;
+    spec.scale_q16 = std::max<int32_t>(1, static_cast<int32_t>(std::lround(scale * 65536.0)));
+    for (size_t i = 0; i < q.size(); ++i) {
+      raws[i] = static_cast<int16_t>(std::clamp<long>(std::lround(q[i] / scale), -limit, limit));
+    }
+    bool same = true;
+    for (size_t row = 0; row + actions <= q.size() && same; row += actions) {
+      size_t best_q = 0, best_raw = 0;
+      for (size_t a = 1; a < actions; ++a) {
+        if (q[row + a] > q[row + best_q]) best_q = a;
+        if (raws[row + a] > raws[row + best_raw]) best_raw = a;
+      }
+      same = best_q == best_raw;
+    }
+    if (same) break;
   }
   std::vector<uint8_t> out(fw::QTableBytes(spec));
   const size_t n = fw::WriteQTable(spec, raws.data(), raws.size(), out.data(), out.size());

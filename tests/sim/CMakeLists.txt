@@ -19,3 +19,9 @@ set_tests_properties(felis_drop_cli PROPERTIES LABELS "sim;cli")
 if(TARGET felis_mujoco)
   add_subdirectory(mujoco)
 endif()
+
+add_test(NAME felis_train_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/train
+         -DGOLDEN=${CMAKE_SOURCE_DIR}/tests/data/train/paper-16ep-seed7.qtab
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/train_cli.cmake)
+set_tests_properties(felis_train_cli PROPERTIES LABELS "sim;cli" TIMEOUT 300)

@@ -28,8 +28,8 @@ Policy LoadPolicy(const std::string& name_or_path, const RobotParams& params);
 Policy PolicyFromBytes(std::vector<uint8_t> bytes, const std::string& origin,
                        const RobotParams& params);
 
-// Quantizes q (num_states x num_actions, row-major) to int16 with one scale, preserving each
-// row's argmax (ties in the float table stay ties only if exactly equal).
+// Quantizes q (num_states x num_actions, row-major) with one scale to int8 if that keeps every
+// row's greedy action, else to int16.
 std::vector<uint8_t> ExportPolicy(const fw::StateSpace& space, const std::vector<double>& q,
                                   const ControllerParams& controller);
 
