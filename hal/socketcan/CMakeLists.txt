@@ -5,6 +5,7 @@ if(NOT TARGET felis_can_codec)
 endif()
 add_library(felis_hal_socketcan STATIC
   src/board.cpp
+  src/bus_model.cpp
   src/can_socket.cpp
   src/candump_log.cpp
   src/units.cpp)

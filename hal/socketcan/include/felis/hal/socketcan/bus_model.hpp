@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: MIT
+// What the CAN bus does to the numbers, for the plant side (host, double precision).
+// The plant as a CAN peer builds its MIT replies with ReplyFromPlant() and reads commands
+// with VelocityFromCommand(); the in-process loop (hal/sim) gets bit-for-bit the same
+// firmware inputs and plant inputs by calling FeedbackViaBus() / CommandViaBus(), which run
+// exactly the encode -> frame -> decode path the SocketCanBoard runs. That is what makes a
+// lockstep HIL run equal to the in-process closed loop (hal/socketcan/README.md).
+#pragma once
+
+#include <cstdint>
+
+#include "felis/can/mit.hpp"
+#include "felis/fw/io.hpp"
+
+namespace felis::hal::socketcan {
+
+// Plant servo state -> the MIT reply the servo sends (values rounded to micro units).
+can::MitReply ReplyFromPlant(const can::MotorConfig& motor, double angle_rad,
+                             double velocity_rad_s, double torque_n_m);
+
+// The ServoFeedback the firmware receives over the bus for that state, stamped stamp_us.
+fw::ServoFeedback FeedbackViaBus(const can::MotorConfig& motor, double angle_rad,
+                                 double velocity_rad_s, double torque_n_m, uint32_t stamp_us);
+
+// The velocity command (rad/s) the servo decodes from a received MIT command frame.
+double VelocityFromCommand(const can::MitCommand& decoded);
+
+// The velocity command (rad/s) the plant's servo sees when the firmware sends `cmd` over the
+// bus: ToMitCommand -> EncodeMitCommand -> DecodeMitCommand -> VelocityFromCommand.
+double CommandViaBus(const can::MotorConfig& motor, const fw::ServoCommand& cmd,
+                     int32_t kd_velocity_unm_s_per_rad);
+
+}  // namespace felis::hal::socketcan
