@@ -219,9 +219,10 @@ def main():
     frames, dynamic = read_ci(args.objects)
     info = disassemble(args.elf, funcs)
     taken = {funcs[w & ~1] for w in loaded_words(args.elf, secs) if w & 1 and (w & ~1) in funcs}
-    # Exception handlers are entered by the hardware only; their addresses appear outside the
-    # vector table too (the reset vector's literal), but no software pointer calls them.
-    taken = {n for n in taken if not n.endswith("_Handler")}
+    # Exception handlers are entered by the hardware only and main by Reset_Handler only; their
+    # addresses can appear as literals outside the vector table, but no software pointer calls
+    # them (a policy-selector virtual call would otherwise make the graph recurse).
+    taken = {n for n in taken if not n.endswith("_Handler") and n != "main"}
     graph = {}
     for name, fi in info.items():
         graph[name] = set(fi["calls"]) | (taken - {name} if fi["indirect"] else set())
