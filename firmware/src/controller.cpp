@@ -32,13 +32,13 @@ ControllerConfig DefaultControllerConfig() {
   c.max_fall_us = robot::kMaxFallUs;
   // Thresholds from the plant's traces (tests/data/fall_*.csv, IMU 5 mm above the front
   // body centre): held, |a| reads 1 local g +- bias (469..542 counts at g/4); in free fall
-  // the accelerometer bias and noise remain (17..37 counts) until the servos move, then the
-  // flailing and the servo reactions reach 2.4 g (4860 counts); ground contact gives
-  // 13..28 g (saturating the +-16 g range on some axis).
+  // the accelerometer bias and noise remain (14..44 counts) until the servos move, then the
+  // flailing and the servo reactions reach 2.5 g (5109 counts); ground contact gives
+  // 22..28 g (saturating the +-16 g range on some axis).
   // Free fall: |a| < 0.3 local g for 3 samples in a row (3 ms at 1 kHz).
   c.freefall_max_sq = SqCounts(robot::kLocalGravityCounts * 3 / 10);
   c.freefall_samples = 3;
-  // Impact: |a| > 6 g (standard g, whatever the local gravity: 2.5x the flailing peak) or
+  // Impact: |a| > 6 g (standard g, whatever the local gravity: 2.4x the flailing peak) or
   // a saturated axis, after 20 ms of flight.
   c.impact_min_sq = SqCounts(6 * int64_t{robot::kAccelCountsPerG});
   c.impact_blank_ticks = 20;

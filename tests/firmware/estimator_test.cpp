@@ -155,6 +155,7 @@ struct FallStats {
   double max_ref_psi_theta = 0;  // fixed vs double reference, psi/theta (away from gimbal)
   double max_truth_err_deg = 0;  // fixed vs the plant's true front attitude, in flight
   int release_tick = -1, impact_tick = -1, first_falling = -1, first_landed = -1;
+  int first_flight = -1;  // first row whose IMU reading is taken in free fall
 };
 
 FallStats FlyTrace(const std::string& file) {
@@ -166,11 +167,22 @@ FallStats FlyTrace(const std::string& file) {
   FallStats st;
   st.first_falling = test::FirstRow(rows, "falling");
   st.first_landed = test::FirstRow(rows, "landed");
+  // The release instant is the end of the hold (drop.hold_s = 0.3 s when the traces were
+  // recorded); the first in-flight IMU reading is the first row after it.
+  for (size_t i = 0; i < rows.size() && st.first_flight < 0; ++i) {
+    if (rows[i].phase == "falling" && rows[i].t_s > 0.3 + 1e-9)
+      st.first_flight = static_cast<int>(i);
+  }
+  uint32_t prev_us = 0;
 
   for (size_t i = 0; i < rows.size(); ++i) {
     const TickInputs in = test::ToInputs(rows[i]);
     const bool allowed = c.phase() == Phase::kHeld || c.phase() == Phase::kLanded;
-    ref.Update(in.imu, 1, allowed);
+    // Elapsed IMU periods from the timestamps, rounded, as the controller counts them (the
+    // plant's last row is the contact instant, a fraction of a period after the previous).
+    const unsigned periods = i == 0 ? 1 : (in.imu.timestamp_us - prev_us + 500) / 1000;
+    prev_us = in.imu.timestamp_us;
+    ref.Update(in.imu, periods, allowed);
 
     const TickOutputs out = c.Step(in);
     EXPECT_NE(out.telemetry.phase, Phase::kFault) << i;
@@ -218,9 +230,9 @@ TEST_P(FallTraceTest, ReleaseAndImpactAtTheRightSample) {
   const FallStats st = FlyTrace(GetParam());
   ASSERT_GT(st.first_falling, 0);
   ASSERT_GT(st.first_landed, st.first_falling);
-  // The plant's first "falling" row still carries the reading taken at the release instant;
-  // the first in-flight reading is the next row, and the detector wants 3 in a row.
-  EXPECT_EQ(st.release_tick, st.first_falling + 3);
+  ASSERT_GE(st.first_flight, st.first_falling);
+  // The detector wants 3 free-fall readings in a row: the third in-flight row.
+  EXPECT_EQ(st.release_tick, st.first_flight + 2);
   EXPECT_EQ(st.impact_tick, st.first_landed);
 }
 
