@@ -368,6 +368,22 @@ PlantState Plant::state() const {
   return s;
 }
 
+std::vector<Plant::BoxPose> Plant::BoxPoses() const {
+  const btMultiBody& mb = *bullet_->body;
+  std::vector<BoxPose> poses;
+  poses.reserve(model_.boxes.size());
+  for (const BoxPart& box : model_.boxes) {
+    const int l = static_cast<int>(box.link);
+    const Eigen::Matrix3d pt = model_.links[l].principal_to_geom.transpose();
+    const Eigen::Matrix3d link_to_world =
+        ToEigen(mb.localFrameToWorld(l - 1, btMatrix3x3::getIdentity()));
+    const Eigen::Vector3d centre =
+        ToEigen(mb.localPosToWorld(l - 1, BtVec(pt * (box.centre_m - model_.links[l].com_m))));
+    poses.push_back({centre, Eigen::Quaterniond(link_to_world * pt).normalized()});
+  }
+  return poses;
+}
+
 double Plant::BulletTotalMassKg() const {
   const btMultiBody& mb = *bullet_->body;
   return mb.getBaseMass() + mb.getLinkMass(0) + mb.getLinkMass(1);

@@ -12,6 +12,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "felis/sim/imu_model.hpp"
 #include "felis/sim/robot_model.hpp"
@@ -79,6 +80,12 @@ class Plant {
   const RobotParams& params() const { return params_; }
   // The specific force (m/s^2, front body axes) the IMU saw in its last sample, before noise.
   const Eigen::Vector3d& true_specific_force_m_s2() const { return specific_force_m_s2_; }
+  // World pose of every box of model().boxes, in that order (for rendering the fall).
+  struct BoxPose {
+    Eigen::Vector3d centre_m;
+    Eigen::Quaterniond orientation;  // box axes -> world
+  };
+  std::vector<BoxPose> BoxPoses() const;
   // Mass properties as Bullet holds them (for the model tests).
   double BulletTotalMassKg() const;
   Eigen::Vector3d BulletComWorldM() const;
