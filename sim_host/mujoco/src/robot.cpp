@@ -89,6 +89,8 @@ void MujocoRobot::StepTracking(const std::array<double, 2>& joint_rad,
   // mass matrix M and bias forces c (gravity, Coriolis) split into base (b, 6 dofs) and hinge
   // (h, 2 dofs) blocks, no force on the base, and the wanted hinge acceleration a_h:
   //   a_b = -M_bb^-1 (M_bh a_h + c_b),   tau_h = M_hb a_b + M_hh a_h + c_h.
+  mj_checkPos(m_, d_);
+  mj_checkVel(m_, d_);
   mj_forward(m_, d_);
   Eigen::Matrix<double, kDofs, kDofs> mass;
   mj_fullM(m_, mass.data(), d_->qM);  // symmetric: row- or column-major alike
@@ -106,7 +108,11 @@ void MujocoRobot::StepTracking(const std::array<double, 2>& joint_rad,
       mass.bottomLeftCorner<2, 6>() * a_b + mass.bottomRightCorner<2, 2>() * a_h + bias.tail<2>();
   for (int k = 0; k < 6; ++k) d_->qfrc_applied[k] = 0.0;
   for (int j = 0; j < 2; ++j) d_->qfrc_applied[hinge_dof_[j]] = tau_h(j);
-  mj_step(m_, d_);
+  // mj_step less its own full mj_forward: position and velocity stages are current, only the
+  // accelerations change with the new torques.
+  mj_forwardSkip(m_, d_, mjSTAGE_VEL, 1);
+  mj_checkAcc(m_, d_);
+  mj_RungeKutta(m_, d_, 4);
   Refresh();
 }
 
