@@ -17,3 +17,11 @@ add_test(NAME hil_vcan
                  --qemu-exit $<TARGET_FILE:qemu_exit> -- $<TARGET_FILE:hil_socketcan_test>)
 set_tests_properties(hil_vcan PROPERTIES LABELS hil TIMEOUT 240
                      ENVIRONMENT "FELIS_DBC=${PROJECT_SOURCE_DIR}/dbc/felis.dbc")
+
+# The harness must fail loudly when the VM cannot start (here: an empty "kernel"), never skip.
+add_test(NAME hil_vcan_vm_failure_is_loud
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan.sh --work ${CMAKE_CURRENT_BINARY_DIR}/vcan-broken
+                 --qemu-exit $<TARGET_FILE:qemu_exit> -- $<TARGET_FILE:hil_socketcan_test>)
+set_tests_properties(hil_vcan_vm_failure_is_loud PROPERTIES LABELS hil TIMEOUT 120
+                     ENVIRONMENT "FELIS_HIL_FORCE_VM=1;FELIS_HIL_KERNEL=/dev/null;QEMU_TIMEOUT_S=60"
+                     PASS_REGULAR_EXPRESSION "HIL FAIL: the VM did not start")

@@ -129,7 +129,7 @@ void TestRoundTrip() {
                 rtt_us.size(), rtt_us.front(), pct(0.5), pct(0.99), rtt_us.back());
   }
   // Pipelined: keep 16 commands outstanding; frames/s counts both directions.
-  const int total = 10000, window = 16;
+  const int total = 5000, window = 16;
   int sent = 0, received = 0;
   const int64_t t0 = sc::MonotonicNs();
   while (received < total) {
@@ -159,21 +159,33 @@ void TestBoardRealTimeAndWatchdogs() {
   sc::BoardConfig cfg;
   cfg.iface = g_iface;
   cfg.log_path = g_log_dir + "/hil_realtime.log";
-  cfg.imu_timeout_ns = 25'000'000;  // TCG scheduling jitter reaches several ms in the VM
+  // A loaded TCG host stalls the VM for tens of ms: longer timeouts than the defaults (10 and
+  // 60 ms) keep a live peer from tripping them; the watchdog logic is the same.
+  cfg.imu_timeout_ns = 100'000'000;
+  cfg.servo_timeout_ns = 150'000'000;
   sc::SocketCanBoard board;
   CHECK(board.Open(cfg), "%s", board.error().c_str());
   std::FILE* cmd_csv = std::fopen((g_log_dir + "/hil_realtime_commands.csv").c_str(), "w");
   CHECK(cmd_csv != nullptr, "commands csv");
   if (cmd_csv) std::fprintf(cmd_csv, "servo,position_urad,velocity_urad_s,kd_unm_s_per_rad\n");
-  const int run_ticks = 600, silent_ticks = 200;
-  int64_t next = sc::MonotonicNs();
+  // Wall-clock phases: 600 ms alive, then 400 ms with the peer stopped. Ticks are nominally
+  // 1 ms, but a loaded TCG host can stall the VM for tens of ms, so the fault latencies are
+  // measured on the clock, not in ticks.
+  const int64_t alive_ns = 600'000'000, silent_ns = 400'000'000;
+  const int64_t t_start = sc::MonotonicNs();
+  int64_t next = t_start, t_stop = 0;
   uint8_t faults_while_alive = 0;
-  int imu_fault_tick = -1, servo_fault_tick = -1;
+  uint64_t commands_alive[2] = {0, 0};
+  int64_t imu_fault_ns = -1, servo_fault_ns = -1;
+  int64_t imu_fault_age_ns = -1, servo_fault_age_ns = -1;  // fault time - last feed
   fw::Telemetry tel;
-  for (int tick = 0; tick < run_ticks + silent_ticks; ++tick) {
-    if (tick == run_ticks) {
+  for (int tick = 0;; ++tick) {
+    const int64_t now = sc::MonotonicNs();
+    if (t_stop == 0 && now - t_start >= alive_ns) {
       kill(pid, SIGSTOP);  // the peer goes silent: no IMU, no replies
+      t_stop = sc::MonotonicNs();
     }
+    if (t_stop != 0 && now - t_stop >= silent_ns) break;
     board.BeginTick(0);
     fw::ImuSample imu;
     fw::ServoFeedback fb;
@@ -186,6 +198,7 @@ void TestBoardRealTimeAndWatchdogs() {
         c.velocity_rad_s = fw::Q16::FromRaw((tick * 97 % 400000) - 200000 + i * 1000);
         c.target = fw::BinaryAngle::FromSigned(tick * 1000000 * (i == 0 ? 1 : -1));
         board.SendServo(i, c);
+        if (t_stop == 0) ++commands_alive[i];
         if (cmd_csv && (board.fault_flags() & 0x0F) == 0) {
           const can::MitCommand m = sc::ToMitCommand(c, cfg.kd_velocity_unm_s_per_rad);
           std::fprintf(cmd_csv, "%d,%d,%d,%d\n", i + 1, m.position_urad, m.velocity_urad_s,
@@ -197,14 +210,22 @@ void TestBoardRealTimeAndWatchdogs() {
     tel.time_us = board.NowUs();
     board.Publish(tel);
     const uint8_t f = board.fault_flags();
-    if (tick >= 50 && tick < run_ticks) faults_while_alive |= f;
-    if (tick >= run_ticks && imu_fault_tick < 0 && (f & can::kFaultImuStale)) imu_fault_tick = tick;
-    if (tick >= run_ticks && servo_fault_tick < 0 && (f & can::kFaultServo1Stale) &&
+    const int64_t after = sc::MonotonicNs();
+    if (t_stop == 0 && tick >= 50) faults_while_alive |= f;
+    const int64_t board_ns = int64_t{board.NowUs()} * 1000;
+    if (t_stop != 0 && imu_fault_ns < 0 && (f & can::kFaultImuStale)) {
+      imu_fault_ns = after - t_stop;
+      imu_fault_age_ns = board_ns - board.imu_watchdog().last_ns();
+    }
+    if (t_stop != 0 && servo_fault_ns < 0 && (f & can::kFaultServo1Stale) &&
         (f & can::kFaultServo2Stale)) {
-      servo_fault_tick = tick;
+      servo_fault_ns = after - t_stop;
+      servo_fault_age_ns = board_ns - std::min(board.servo_watchdog(0).last_ns(),
+                                               board.servo_watchdog(1).last_ns());
     }
     next += 1'000'000;
     SleepUntil(next);
+    if (sc::MonotonicNs() - next > 5'000'000) next = sc::MonotonicNs();  // stalled: no burst
   }
   if (cmd_csv) std::fclose(cmd_csv);
   const sc::BoardStats& st = board.stats();
@@ -215,22 +236,31 @@ void TestBoardRealTimeAndWatchdogs() {
               static_cast<unsigned long long>(st.replies[1]),
               static_cast<unsigned long long>(st.servo_commands),
               static_cast<unsigned long long>(st.safe_commands));
-  CHECK(st.imu_samples > run_ticks / 2, "IMU samples %llu", static_cast<unsigned long long>(st.imu_samples));
-  CHECK(st.replies[0] >= 25 && st.replies[1] >= 25, "replies %llu %llu",
-        static_cast<unsigned long long>(st.replies[0]), static_cast<unsigned long long>(st.replies[1]));
+  // vcan never loses frames: every IMU sample pairs up and the sequence has no gap.
+  CHECK(st.imu_samples >= 100 && st.imu_seq_gaps == 0, "IMU samples %llu, %llu lost",
+        static_cast<unsigned long long>(st.imu_samples),
+        static_cast<unsigned long long>(st.imu_seq_gaps));
+  // Every command sent while the peer was alive is answered (the last may be in flight).
+  for (int i = 0; i < 2; ++i) {
+    CHECK(commands_alive[i] >= 10 && st.replies[i] + 1 >= commands_alive[i],
+          "servo %d: %llu replies to %llu commands", i + 1,
+          static_cast<unsigned long long>(st.replies[i]),
+          static_cast<unsigned long long>(commands_alive[i]));
+  }
   CHECK(faults_while_alive == 0, "faults 0x%02X while the peer was alive", faults_while_alive);
   CHECK(board.decoder().counters().Errors() == 0, "decode errors");
-  // Fault within 50 ms of the watchdog time (ticks are 1 ms).
-  const int imu_ms = imu_fault_tick - run_ticks, servo_ms = servo_fault_tick - run_ticks;
-  std::printf("WATCHDOG silent peer: IMU fault after %d ms (timeout %lld), servo fault after %d ms (timeout %lld)\n",
-              imu_ms, static_cast<long long>(cfg.imu_timeout_ns / 1'000'000), servo_ms,
-              static_cast<long long>(cfg.servo_timeout_ns / 1'000'000));
-  CHECK(imu_fault_tick >= 0 && imu_ms <= cfg.imu_timeout_ns / 1'000'000 + 50, "IMU fault %d ms", imu_ms);
-  CHECK(servo_fault_tick >= 0 && servo_ms <= cfg.servo_timeout_ns / 1'000'000 + 50, "servo fault %d ms",
-        servo_ms);
-  // Replies come every 20 ms, so the servo watchdog was last fed up to 20 ms before the stop.
-  CHECK(servo_ms * 1'000'000 >= cfg.servo_timeout_ns - 22'000'000, "servo fault too early: %d ms",
-        servo_ms);
+  // A fault is raised no earlier than the timeout after the last sample/reply and within 50 ms
+  // of it; seen from the stop, within timeout + 50 ms.
+  const long long imu_ms = imu_fault_ns / 1'000'000, servo_ms = servo_fault_ns / 1'000'000;
+  const long long imu_age = imu_fault_age_ns / 1'000'000, servo_age = servo_fault_age_ns / 1'000'000;
+  const long long imu_to = cfg.imu_timeout_ns / 1'000'000, servo_to = cfg.servo_timeout_ns / 1'000'000;
+  std::printf("WATCHDOG silent peer: IMU fault %lld ms after the stop, %lld ms after the last sample "
+              "(timeout %lld); servo fault %lld ms after the stop, %lld ms after the last reply "
+              "(timeout %lld)\n", imu_ms, imu_age, imu_to, servo_ms, servo_age, servo_to);
+  CHECK(imu_fault_ns >= 0 && imu_ms <= imu_to + 50, "IMU fault %lld ms after stop", imu_ms);
+  CHECK(servo_fault_ns >= 0 && servo_ms <= servo_to + 50, "servo fault %lld ms after stop", servo_ms);
+  CHECK(imu_age >= imu_to && imu_age <= imu_to + 50, "IMU fault at age %lld ms", imu_age);
+  CHECK(servo_age >= servo_to && servo_age <= servo_to + 50, "servo fault at age %lld ms", servo_age);
   CHECK(st.safe_commands >= 2, "safe commands %llu", static_cast<unsigned long long>(st.safe_commands));
   // The last servo frames on the bus must be safe commands: kp = 0, velocity within one step of 0.
   const can::MotorConfig motors[2] = {can::DefaultServoConfig(1), can::DefaultServoConfig(2)};

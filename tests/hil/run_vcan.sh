@@ -11,7 +11,9 @@
 # can-utils' log2asc, and the servo commands in them are decoded with the DBC's scaling and
 # compared with the commands the test logged (check_logs.py).
 # Usage: run_vcan.sh --work DIR --qemu-exit BIN -- TEST_BIN [TEST_BIN...]
-# Env: FELIS_DBC (default: ../../dbc/felis.dbc), FELIS_HIL_FORCE_VM=1, QEMU_TIMEOUT_S (120)
+# Env: FELIS_DBC (default: ../../dbc/felis.dbc), FELIS_HIL_FORCE_VM=1, QEMU_TIMEOUT_S (120),
+#      FELIS_HIL_KERNEL (a vmlinuz to boot instead of Debian's; the harness's own test uses a
+#      broken one to prove that a VM that cannot start fails the test)
 set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
 WORK= QEMU_EXIT=
@@ -82,6 +84,7 @@ else  # kernel package not unpacked on this host: take vmlinuz + CAN modules fro
   fi
 fi
 modprobe_dir=(); [ -n "$KROOT" ] && modprobe_dir=(-d "$KROOT")
+[ -n "${FELIS_HIL_KERNEL:-}" ] && VMLINUZ=$FELIS_HIL_KERNEL
 
 IR=$WORK/initramfs; rm -rf "$IR"
 mkdir -p "$IR"/{bin,sbin,proc,sys,dev,tmp,test,lib/modules}

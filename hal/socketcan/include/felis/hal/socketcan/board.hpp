@@ -72,6 +72,9 @@ class SocketCanBoard : public BoardBase<SocketCanBoard> {
   // CAN fault bits (can::kFault*) asserted by the backend's own watchdogs and bus state.
   uint8_t fault_flags() const { return fault_flags_; }
   const BoardStats& stats() const { return stats_; }
+  // Watchdogs run on NowUs() * 1000 (ns since Open in real time, step time in lockstep).
+  const Watchdog& imu_watchdog() const { return imu_wd_; }
+  const Watchdog& servo_watchdog(int i) const { return servo_wd_[i == 1 ? 1 : 0]; }
   const CanSocket& socket() const { return socket_; }
   const can::Decoder& decoder() const { return decoder_; }
   uint32_t step() const { return step_; }
