@@ -14,8 +14,9 @@ target_link_libraries(felis_fw_test_support PUBLIC felis_firmware PRIVATE felis_
 
 add_executable(felis_fw_tests
   fixed_test.cpp fixed_math_test.cpp state_test.cpp qtable_test.cpp pd_test.cpp
-  estimator_test.cpp controller_test.cpp golden_test.cpp runner_test.cpp)
+  estimator_test.cpp controller_test.cpp golden_test.cpp runner_test.cpp constants_test.cpp)
 target_include_directories(felis_fw_tests PRIVATE ${FELIS_FIXMATH_INCLUDE})
+target_compile_definitions(felis_fw_tests PRIVATE FELIS_ROBOT_JSON="${FELIS_CONFIG_DIR}/robot.json")
 target_link_libraries(felis_fw_tests PRIVATE felis_fw_test_support felis_hal ${FELIS_FIXMATH_LIB}
                                              GTest::gtest_main felis_warnings)
 gtest_discover_tests(felis_fw_tests TEST_PREFIX "fw." PROPERTIES LABELS firmware)
@@ -24,6 +25,11 @@ add_executable(felis_fw_noalloc_test noalloc_test.cpp)
 target_link_libraries(felis_fw_noalloc_test PRIVATE felis_fw_test_support felis_warnings)
 add_test(NAME fw.NoAllocation COMMAND felis_fw_noalloc_test)
 set_tests_properties(fw.NoAllocation PROPERTIES LABELS firmware)
+
+add_test(NAME fw.GenConstantsRefusesIncompleteFile
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/gen_constants_errors.sh
+                 ${CMAKE_SOURCE_DIR}/firmware/gen/gen_constants.py)
+set_tests_properties(fw.GenConstantsRefusesIncompleteFile PROPERTIES LABELS firmware)
 
 add_executable(felis_golden_gen golden_gen.cpp)
 target_link_libraries(felis_golden_gen PRIVATE felis_fw_test_support felis_warnings)

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Integer square root, inverse square root, atan2 and sin/cos for the fixed-point core.
 // atan2 and sin/cos are CORDIC (Volder 1959; Walther 1971) on 32-bit integers with a table
-// of atan(2^-i) in binary-angle units. Error bounds (checked against double precision over
+// of atan(2^-i) in binary-angle units. Error bounds (checked against IEEE binary64 math over
 // the whole domain by tests/firmware/fixed_math_test.cpp):
 //   Isqrt64:      exact floor(sqrt(x)).
 //   Sqrt<F>:      within 1 LSB of sqrt.
