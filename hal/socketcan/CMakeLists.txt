@@ -12,3 +12,7 @@ add_library(felis_hal_socketcan STATIC
 target_include_directories(felis_hal_socketcan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(felis_hal_socketcan PUBLIC felis_can_codec felis_hal felis_firmware
                       PRIVATE felis_warnings)
+
+# felis-fw --can IFACE: the firmware core on this backend as a Linux program (no Bullet).
+add_executable(felis-fw app/felis_fw_main.cpp)
+target_link_libraries(felis-fw PRIVATE felis_hal_socketcan felis_firmware felis_warnings)

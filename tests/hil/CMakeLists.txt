@@ -7,6 +7,7 @@ endif()
 add_executable(hil_socketcan_test hil_socketcan_test.cpp peer.cpp)
 target_include_directories(hil_socketcan_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hil_socketcan_test PRIVATE felis_hal_socketcan felis_warnings)
+add_dependencies(hil_socketcan_test felis-fw)  # found next to the test binary (or /aux in the VM)
 
 add_executable(qemu_exit qemu_exit.c)
 target_link_libraries(qemu_exit PRIVATE felis_warnings)
@@ -14,7 +15,8 @@ target_link_libraries(qemu_exit PRIVATE felis_warnings)
 set(hil_dir ${CMAKE_CURRENT_BINARY_DIR}/vcan)
 add_test(NAME hil_vcan
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan.sh --work ${hil_dir}
-                 --qemu-exit $<TARGET_FILE:qemu_exit> -- $<TARGET_FILE:hil_socketcan_test>)
+                 --qemu-exit $<TARGET_FILE:qemu_exit> --aux $<TARGET_FILE:felis-fw>
+                 -- $<TARGET_FILE:hil_socketcan_test>)
 set_tests_properties(hil_vcan PROPERTIES LABELS hil TIMEOUT 240
                      ENVIRONMENT "FELIS_DBC=${PROJECT_SOURCE_DIR}/dbc/felis.dbc")
 

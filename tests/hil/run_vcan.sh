@@ -10,17 +10,18 @@
 # Then the logs (copied out of the VM over the console) are read by python-can's LogReader and
 # can-utils' log2asc, and the servo commands in them are decoded with the DBC's scaling and
 # compared with the commands the test logged (check_logs.py).
-# Usage: run_vcan.sh --work DIR --qemu-exit BIN -- TEST_BIN [TEST_BIN...]
+# Usage: run_vcan.sh --work DIR --qemu-exit BIN [--aux BIN]... -- TEST_BIN [TEST_BIN...]
 # Env: FELIS_DBC (default: ../../dbc/felis.dbc), FELIS_HIL_FORCE_VM=1, QEMU_TIMEOUT_S (120),
 #      FELIS_HIL_KERNEL (a vmlinuz to boot instead of Debian's; the harness's own test uses a
 #      broken one to prove that a VM that cannot start fails the test)
 set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
-WORK= QEMU_EXIT=
+WORK= QEMU_EXIT= AUX=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --work) WORK=$2; shift 2 ;;
     --qemu-exit) QEMU_EXIT=$2; shift 2 ;;
+    --aux) AUX+=("$2"); shift 2 ;;  # helper binary the tests start (copied to /aux, not run)
     --) shift; break ;;
     *) echo "run_vcan: unknown argument $1" >&2; exit 2 ;;
   esac
@@ -87,7 +88,7 @@ modprobe_dir=(); [ -n "$KROOT" ] && modprobe_dir=(-d "$KROOT")
 [ -n "${FELIS_HIL_KERNEL:-}" ] && VMLINUZ=$FELIS_HIL_KERNEL
 
 IR=$WORK/initramfs; rm -rf "$IR"
-mkdir -p "$IR"/{bin,sbin,proc,sys,dev,tmp,test,lib/modules}
+mkdir -p "$IR"/{bin,sbin,proc,sys,dev,tmp,test,aux,lib/modules}
 cp /bin/busybox "$IR/bin/busybox"
 : > "$IR/lib/modules/load.order"
 for m in can can-raw can-dev vcan; do
@@ -110,6 +111,7 @@ copy_with_libs() {  # binary + its shared libraries + ld-linux at the same absol
 }
 copy_with_libs "$QEMU_EXIT" sbin/qemu_exit
 for b in "$@"; do copy_with_libs "$b" "test/$(basename "$b")"; done
+for b in ${AUX[@]+"${AUX[@]}"}; do copy_with_libs "$b" "aux/$(basename "$b")"; done
 cat > "$IR/init" <<'INIT'
 #!/bin/busybox sh
 /bin/busybox --install -s /bin
