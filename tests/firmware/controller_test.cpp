@@ -173,3 +173,54 @@ TEST(ControllerTest, AFallThatNeverEndsLandsAtTheMaximumFallTime) {
 
 }  // namespace
 }  // namespace felis::fw
+
+namespace felis::fw {
+namespace {
+
+// An extended state (issue 4): psi, theta, servo-1 angle, roll rate. The controller reads
+// every dimension the table declares; the action depends on the joint and rate bins.
+TEST(ControllerTest, ExtendedStateReadsJointAndRateFeatures) {
+  QTableSpec spec;
+  spec.space = PaperStateSpace();
+  spec.space.num_dims = 4;
+  spec.space.dim[2] = StateDim{Feature::kJoint1, false, 2, -(1 << 30), 1u << 30};  // < 0 | >= 0 deg
+  spec.space.dim[3] =
+      StateDim{Feature::kRollRate, false, 2, -(1 << 30), 1u << 30};  // < 0 | >= 0 rad/s
+  spec.value_type = kValueInt8;
+  spec.num_levels = 5;
+  for (int s = 0; s < kNumServos; ++s) {
+    for (int l = 0; l < 5; ++l)
+      spec.levels_ba[s][l] = BinaryAngle::FromDegrees((l - 2) * 45).Signed();
+  }
+  const uint32_t states = NumStates(spec.space);
+  ASSERT_EQ(states, 4096u);
+  std::vector<int16_t> v(size_t{states} * 25, 0);
+  for (uint32_t s = 0; s < states; ++s) v[s * 25 + (s % 4) * 5] = 1;  // action from the low bins
+  std::vector<uint8_t> table(QTableBytes(spec));
+  ASSERT_EQ(WriteQTable(spec, v.data(), v.size(), table.data(), table.size()), table.size());
+  for (const int joint_sign : {-1, 1}) {
+    for (const int16_t gyro_x : {int16_t{-1640}, int16_t{1640}}) {  // -100 / +100 dps roll
+      Controller c(DefaultControllerConfig());
+      ASSERT_EQ(c.Start(table.data(), table.size()), QTableError::kOk);
+      TickInputs in;
+      in.imu_fresh = in.servo_fresh[0] = in.servo_fresh[1] = true;
+      in.servo[0].angle = BinaryAngle::FromDegrees(10 * joint_sign);
+      TickOutputs out;
+      for (uint32_t i = 0; i < 303; ++i) {
+        in.now_us = in.imu.timestamp_us = in.servo[0].timestamp_us = in.servo[1].timestamp_us =
+            i * 1000;
+        const bool flying = i >= 300;
+        in.imu.accel_raw[2] = flying ? 0 : -512;
+        in.imu.gyro_raw[0] = flying ? gyro_x : 0;
+        out = c.Step(in);
+      }
+      ASSERT_EQ(out.telemetry.phase, Phase::kFalling);
+      const uint32_t low = (joint_sign > 0 ? 2u : 0u) + (gyro_x > 0 ? 1u : 0u);
+      EXPECT_EQ(out.telemetry.state_index % 4, low);
+      EXPECT_EQ(out.telemetry.action, low * 5);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace felis::fw

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <random>
 #include <vector>
 
 #include "felis/fw/angle.hpp"
@@ -197,6 +198,41 @@ TEST(QTableTest, PaperSizedTableFitsAndParses) {
   QTable t;
   ASSERT_EQ(ParseQTable(bytes.data(), bytes.size(), &t), QTableError::kOk);
   for (uint32_t s = 0; s < 1024; s += 37) EXPECT_EQ(ArgmaxAction(t, s), s % 25);
+}
+
+}  // namespace
+}  // namespace felis::fw
+
+namespace felis::fw {
+namespace {
+
+// Random headers with a valid CRC: the parser either refuses them or yields a table whose
+// every (state, action) lies inside the buffer (ASan in the host-asan preset checks reads).
+TEST(QTableTest, RandomResealedHeadersNeverGiveAnOutOfBoundsTable) {
+  const QTableSpec spec = SmallSpec(kValueInt16);
+  const auto good = Write(spec, Values(72, false));
+  std::mt19937 rng(11);
+  int accepted = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    auto b = good;
+    const int edits = 1 + static_cast<int>(rng() % 4);
+    for (int e = 0; e < edits; ++e) {
+      b[4 + rng() % 60] = static_cast<uint8_t>(rng());  // header, dims, levels
+    }
+    if (rng() % 4 == 0) b.resize(24 + rng() % (good.size() + 40));
+    if (b.size() < 4) continue;
+    const uint32_t crc = Crc32(b.data(), b.size() - 4);
+    for (int k = 0; k < 4; ++k) b[b.size() - 4 + k] = static_cast<uint8_t>(crc >> (8 * k));
+    QTable t;
+    if (ParseQTable(b.data(), b.size(), &t) != QTableError::kOk) continue;
+    ++accepted;
+    const size_t end = static_cast<size_t>(t.values - b.data()) +
+                       size_t{t.num_states} * t.num_actions * t.value_type;
+    ASSERT_EQ(end + 4, b.size());
+    ASSERT_EQ(NumStates(t.space), t.num_states);
+    for (uint32_t s = 0; s < t.num_states; ++s) ASSERT_LT(ArgmaxAction(t, s), t.num_actions);
+  }
+  RecordProperty("accepted", accepted);
 }
 
 }  // namespace
