@@ -83,7 +83,7 @@ QTableError ParseQTable(const uint8_t* data, size_t size, QTable* out) {
   if (Get16(data + 18) != 0) return QTableError::kBadField;
   const int32_t scale = GetI32(data + 20);
   if (scale <= 0) return QTableError::kBadField;
-  QTable t;
+  QTable& t = *out;  // filled in place (small stack); valid only once num_states is set
   t.space.num_dims = dims;
   for (int i = 0; i < dims; ++i) {
     const uint8_t* p = data + kFixedHeader + kDimBytes * static_cast<size_t>(i);
@@ -101,13 +101,12 @@ QTableError ParseQTable(const uint8_t* data, size_t size, QTable* out) {
       t.levels[s][l] = BinaryAngle::FromRaw(Get32(lv + 4 * (s * levels + l)));
     }
   }
-  t.num_states = states;
   t.num_actions = actions;
   t.num_levels = levels;
   t.value_type = type;
   t.scale_q16 = scale;
   t.values = data + header;
-  *out = t;
+  t.num_states = states;  // last: marks the table valid
   return QTableError::kOk;
 }
 
