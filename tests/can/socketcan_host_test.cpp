@@ -152,3 +152,75 @@ TEST(BusModel, CommandViaBusIsWhatThePlantDecodes) {
 
 }  // namespace
 }  // namespace felis::hal::socketcan
+
+// The socket paths that need no kernel CAN, through a socketpair standing in for CAN_RAW.
+#include <linux/can.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+namespace felis::hal::socketcan {
+namespace {
+
+class SocketPairTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_EQ(socketpair(AF_UNIX, SOCK_DGRAM | SOCK_NONBLOCK, 0, fds_), 0);
+    sock_.Adopt(fds_[0], "felisnone0");
+  }
+  void TearDown() override { close(fds_[1]); }
+  int fds_[2] = {-1, -1};
+  CanSocket sock_;
+};
+
+TEST_F(SocketPairTest, FullQueueIsRetriedWithinTheBudgetThenDroppedAndCounted) {
+  const can::Frame f = can::Encode(can::TelemetryBus{1, 2, 3, 4});
+  int sent = 0;
+  while (sock_.Send(f, 0) == SendResult::kOk) ++sent;  // fill the peer's receive queue
+  ASSERT_GT(sent, 0);
+  EXPECT_EQ(sock_.stats().tx_dropped, 1U);
+  const int64_t t0 = MonotonicNs();
+  EXPECT_EQ(sock_.Send(f, 3000), SendResult::kDropped);
+  const int64_t waited_us = (MonotonicNs() - t0) / 1000;
+  EXPECT_GE(waited_us, 3000);
+  EXPECT_LT(waited_us, 200000);  // bounded: never blocks the 1 kHz loop for long
+  EXPECT_EQ(sock_.stats().tx_dropped, 2U);
+  EXPECT_GT(sock_.stats().enobufs_retries, 0U);
+  can_frame cf{};
+  ASSERT_EQ(read(fds_[1], &cf, sizeof cf), static_cast<ssize_t>(sizeof cf));  // room for one
+  EXPECT_EQ(sock_.Send(f, 3000), SendResult::kOk);
+  EXPECT_EQ(sock_.stats().tx_frames, static_cast<uint64_t>(sent) + 1);
+}
+
+TEST_F(SocketPairTest, ReceivesDataAndErrorFrames) {
+  can_frame cf{};
+  cf.can_id = 0x021;
+  cf.can_dlc = 8;
+  cf.data[3] = 0x7F;
+  ASSERT_EQ(write(fds_[1], &cf, sizeof cf), static_cast<ssize_t>(sizeof cf));
+  can::Frame f;
+  int64_t ts = 0;
+  uint32_t err = 0;
+  ASSERT_EQ(sock_.Receive(&f, &ts, 100, &err), RecvResult::kFrame);
+  EXPECT_EQ(f.id, 0x021U);
+  EXPECT_EQ(f.dlc, 8);
+  EXPECT_EQ(f.data[3], 0x7F);
+  EXPECT_GT(ts, 0);
+  cf.can_id = CAN_ERR_FLAG | 0x004U;  // CAN_ERR_CRTL: controller problems
+  ASSERT_EQ(write(fds_[1], &cf, sizeof cf), static_cast<ssize_t>(sizeof cf));
+  ASSERT_EQ(sock_.Receive(&f, &ts, 100, &err), RecvResult::kErrorFrame);
+  EXPECT_EQ(err, 0x004U);
+  EXPECT_FALSE(sock_.is_down());
+  cf.can_id = CAN_ERR_FLAG | 0x040U;  // CAN_ERR_BUSOFF: the interface is down for us
+  ASSERT_EQ(write(fds_[1], &cf, sizeof cf), static_cast<ssize_t>(sizeof cf));
+  ASSERT_EQ(sock_.Receive(&f, &ts, 100, &err), RecvResult::kErrorFrame);
+  EXPECT_TRUE(sock_.is_down());
+  EXPECT_EQ(sock_.stats().rx_error_frames, 2U);
+  EXPECT_EQ(sock_.stats().down_events, 1U);
+  EXPECT_EQ(sock_.Receive(&f, &ts, 0, &err), RecvResult::kDown);
+  usleep(25000);  // past the 20 ms recovery interval: Recover() runs and fails (no such iface)
+  EXPECT_EQ(sock_.Receive(&f, &ts, 0, &err), RecvResult::kDown);
+  EXPECT_EQ(sock_.stats().recoveries, 0U);
+}
+
+}  // namespace
+}  // namespace felis::hal::socketcan

@@ -40,6 +40,14 @@ void CanSocket::Close() {
   fd_ = -1;
 }
 
+void CanSocket::Adopt(int fd, const std::string& iface) {
+  Close();
+  fd_ = fd;
+  iface_ = iface;
+  down_ = false;
+  error_.clear();
+}
+
 bool CanSocket::Open(const std::string& iface, const std::vector<Filter>& filters) {
   iface_ = iface;
   filters_ = filters;

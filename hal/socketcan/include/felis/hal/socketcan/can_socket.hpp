@@ -46,6 +46,10 @@ class CanSocket {
   // missing; a later Recover() may still succeed.
   bool Open(const std::string& iface, const std::vector<Filter>& filters);
   void Close();
+  // Takes ownership of an already opened, non-blocking datagram socket carrying struct
+  // can_frame (a CAN_RAW socket bound elsewhere, or a socketpair in tests of the ENOBUFS and
+  // error-frame paths). Recover() re-opens `iface` as CAN_RAW.
+  void Adopt(int fd, const std::string& iface);
 
   // Sends one standard frame. On ENOBUFS waits for POLLOUT up to `retry_budget_us` in total,
   // then drops it (counted). kDown while the interface is down (frame not sent).
