@@ -211,5 +211,37 @@ TEST(Decoder, DispatchesEveryKindAndCountsEveryErrorClass) {
   EXPECT_STREQ(StatusName(Status::kOutOfRange), "out_of_range");
 }
 
+TEST(Decoder, EveryIdOutsideThePlanIsUnknownAndEveryWrongDlcIsRejected) {
+  const MotorConfig motors[2] = {DefaultServoConfig(1), DefaultServoConfig(2)};
+  struct Known {
+    uint32_t id;
+    uint8_t dlc;
+  };
+  const Known known[] = {{0x000, 6}, {0x001, 8}, {0x002, 8}, {0x020, 8}, {0x021, 8},
+                         {0x100, 8}, {0x101, 8}, {0x102, 8}, {0x103, 8}, {0x7F0, 5},
+                         {0x7F1, 6}, {0x7F2, 8}};
+  Decoder dec(motors, 2);
+  uint32_t unknown = 0;
+  for (uint32_t id = 0; id <= 0x7FF; ++id) {
+    const Known* k = nullptr;
+    for (const Known& c : known) {
+      if (c.id == id) k = &c;
+    }
+    for (int dlc = 0; dlc <= 15; ++dlc) {
+      const Status s = dec.Decode(FrameOf(id, static_cast<uint8_t>(dlc), {}), nullptr);
+      if (k == nullptr) {
+        ASSERT_EQ(s, Status::kUnknownId) << id << " " << dlc;
+        ++unknown;
+      } else if (dlc != k->dlc) {
+        ASSERT_EQ(s, Status::kWrongDlc) << id << " " << dlc;
+      }
+    }
+  }
+  // Plus one: the all-zero reply on 0x000 names node 0, which is no servo.
+  EXPECT_EQ(dec.counters().unknown_id, unknown + 1);
+  EXPECT_EQ(unknown, (2048U - 12U) * 16U);
+  EXPECT_EQ(dec.counters().wrong_dlc, 12U * 15U);
+}
+
 }  // namespace
 }  // namespace felis::can

@@ -20,9 +20,9 @@ Status Decoder::Decode(const Frame& frame, Message* out) {
 }
 
 Status Decoder::DecodeUncounted(const Frame& f, Message* m) {
-  if (f.id > kMaxStandardId || f.dlc > kMaxDlc) {
-    return f.id > kMaxStandardId ? Status::kUnknownId : Status::kWrongDlc;
-  }
+  // ID first, then DLC, as every decoder does: a frame on an ID outside the plan is unknown
+  // whatever its length; on a known ID any DLC but the defined one (including > 8) is wrong.
+  if (f.id > kMaxStandardId) return Status::kUnknownId;
   if (f.id == kMitMasterId) {
     const Status s = DecodeMitReply(motors_, motor_count_, f, &m->mit_reply, &m->motor_index);
     if (s == Status::kOk) m->kind = Kind::kMitReply;
