@@ -6,7 +6,9 @@
 2. can-utils' log2asc converts it, with one ASC line per frame;
 3. every frame's ID and DLC are defined in the DBC, decoded with the DBC's own factor/offset
    and bit layout (a small independent DBC reader here, not the C++ codec);
-4. if LOG's sibling LOG_commands.csv exists (what the controller asked for, in micro-SI), the
+4. where Debian's python3-canmatrix is installed, canmatrix's own DBC reader decodes every
+   frame to the same raw signal values (a second, third-party reading of the DBC);
+5. if LOG's sibling LOG_commands.csv exists (what the controller asked for, in micro-SI), the
    servo command frames in the log decode with the DBC's scaling to those commands, in order,
    within half an LSB.
 Usage: check_logs.py --dbc felis.dbc --log run.log
@@ -18,8 +20,17 @@ import re
 import subprocess
 import sys
 import tempfile
+import warnings
 
 import can
+
+try:
+    with warnings.catch_warnings():
+        warnings.simplefilter('ignore')
+        import canmatrix
+        import canmatrix.formats
+except ImportError:
+    canmatrix = None
 
 
 def parse_dbc(path):
@@ -74,6 +85,12 @@ def main():
         asc_frames = [ln for ln in open(asc.name) if re.match(r'^\s*\d+\.\d+\s+\d+\s+[0-9A-Fa-f]+x?\s+Rx', ln)]
     if len(asc_frames) != len(frames):
         sys.exit(f'FAIL log2asc wrote {len(asc_frames)} frames for {len(frames)}')
+    cm_db = None
+    if canmatrix is not None:
+        import logging
+        logging.disable(logging.WARNING)  # canmatrix lists the formats it lacks
+        cm_db = canmatrix.formats.loadp_flat(a.dbc)
+    cm_checked = 0
     servo_cmds = []
     for f in frames:
         if f.is_error_frame:
@@ -82,6 +99,13 @@ def main():
         if msg is None or f.dlc != msg['dlc']:
             sys.exit(f'FAIL frame {f.arbitration_id:03X} dlc {f.dlc} not in the DBC as such')
         sig = decode(msg, f.data)
+        if cm_db is not None:
+            cm = cm_db.frame_by_id(canmatrix.ArbitrationId(f.arbitration_id)).decode(bytearray(f.data))
+            for n, s in msg['signals'].items():
+                if cm[n].raw_value != raw_value(f.data, s):
+                    sys.exit(f'FAIL {msg["name"]}.{n}: canmatrix raw {cm[n].raw_value}, '
+                             f'ours {raw_value(f.data, s)}')
+            cm_checked += 1
         for n, v in sig.items():
             s = msg['signals'][n]
             if not s['min'] - abs(s['factor']) <= v <= s['max'] + abs(s['factor']):
@@ -106,8 +130,10 @@ def main():
                 if abs(sig[name] - want) > s['factor'] / 2 + 1e-9:
                     sys.exit(f'FAIL servo {node} {name}: DBC decode {sig[name]} vs logged {want}')
             checked += 1
+    cm_note = (f'{cm_checked} decoded identically by canmatrix' if cm_db is not None
+               else 'canmatrix not installed (python3-canmatrix): no third-party DBC cross-check')
     print(f'log {os.path.basename(a.log)}: {len(frames)} frames read by python-can and log2asc, '
-          f'all in the DBC; {checked} servo commands match the controller log')
+          f'all in the DBC, {cm_note}; {checked} servo commands match the controller log')
 
 
 if __name__ == '__main__':
