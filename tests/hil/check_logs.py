@@ -116,7 +116,10 @@ def main():
     csv_path = os.path.splitext(a.log)[0] + '_commands.csv'
     if os.path.exists(csv_path):
         rows = list(csv.DictReader(open(csv_path)))
-        if len(servo_cmds) < len(rows):
+        # A controller-written CSV (with the 'safe' column) lists every command it sent; the
+        # test-written one stops at the fault, when the backend takes over.
+        exact = rows and 'safe' in rows[0]
+        if len(servo_cmds) < len(rows) or (exact and len(servo_cmds) != len(rows)):
             sys.exit(f'FAIL {len(rows)} commands logged by the controller, {len(servo_cmds)} on the bus')
         for row, (node, sig, msg) in zip(rows, servo_cmds):
             if int(row['servo']) != node:

@@ -386,8 +386,9 @@ void TestFelisFwLockstep() {
   std::fflush(stdout);
   const pid_t pid = fork();
   if (pid == 0) {
+    const std::string csv = g_log_dir + "/felis_fw_lockstep_commands.csv";
     execl(bin.c_str(), "felis-fw", "--can", g_iface.c_str(), "--zero-table", "--lockstep",
-          "--log", log.c_str(), static_cast<char*>(nullptr));
+          "--log", log.c_str(), "--commands", csv.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   const can::MotorConfig motors[2] = {can::DefaultServoConfig(1), can::DefaultServoConfig(2)};

@@ -3,7 +3,7 @@
 // (no Bullet, no plant), as it would run on a Linux controller next to real servos and IMU.
 //
 //   felis-fw --can IFACE (--table FILE | --zero-table) [--lockstep] [--log FILE]
-//            [--ticks N] [--run-id N]
+//            [--commands CSV] [--ticks N] [--run-id N]
 //
 // Real time (default): a 1 kHz loop on CLOCK_MONOTONIC for --ticks ticks (0 = forever).
 // Lockstep: announces itself with CONTROL hello and steps on the plant's SYNC until CONTROL
@@ -52,7 +52,7 @@ std::vector<uint8_t> ZeroTable() {
 int Usage() {
   std::fprintf(stderr,
                "usage: felis-fw --can IFACE (--table FILE | --zero-table) [--lockstep] "
-               "[--log FILE] [--ticks N] [--run-id N]\n");
+               "[--log FILE] [--commands CSV] [--ticks N] [--run-id N]\n");
   return 1;
 }
 
@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
     else if (a == "--zero-table") zero_table = true;
     else if (a == "--lockstep") cfg.lockstep = true;
     else if (a == "--log" && has_value) cfg.log_path = argv[++i];
+    else if (a == "--commands" && has_value) cfg.commands_csv_path = argv[++i];
     else if (a == "--ticks" && has_value) ticks = std::strtol(argv[++i], nullptr, 10);
     else if (a == "--run-id" && has_value) run_id = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
     else return Usage();

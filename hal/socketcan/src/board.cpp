@@ -21,6 +21,10 @@ int16_t MilliSat(fw::Q16 v) {
 
 }  // namespace
 
+SocketCanBoard::~SocketCanBoard() {
+  if (commands_csv_ != nullptr) std::fclose(commands_csv_);
+}
+
 bool SocketCanBoard::Open(const BoardConfig& config) {
   config_ = config;
   decoder_ = can::Decoder(config_.motors, fw::kNumServos);
@@ -37,6 +41,14 @@ bool SocketCanBoard::Open(const BoardConfig& config) {
     error_ = "cannot write " + config_.log_path;
     return false;
   }
+  if (!config_.commands_csv_path.empty()) {
+    commands_csv_ = std::fopen(config_.commands_csv_path.c_str(), "w");
+    if (commands_csv_ == nullptr) {
+      error_ = "cannot write " + config_.commands_csv_path;
+      return false;
+    }
+    std::fprintf(commands_csv_, "servo,position_urad,velocity_urad_s,kd_unm_s_per_rad,safe\n");
+  }
   epoch_ns_ = MonotonicNs();
   return true;
 }
@@ -46,10 +58,24 @@ uint32_t SocketCanBoard::NowUsImpl() {
   return static_cast<uint32_t>((MonotonicNs() - epoch_ns_) / 1000);
 }
 
-void SocketCanBoard::Transmit(const can::Frame& f) {
-  if (socket_.Send(f) == SendResult::kOk) {
-    log_.Log(RealtimeNs(), f);
-    if (frames_this_tick_ < 255) ++frames_this_tick_;
+bool SocketCanBoard::Transmit(const can::Frame& f) {
+  if (socket_.Send(f) != SendResult::kOk) return false;
+  log_.Log(RealtimeNs(), f);
+  if (frames_this_tick_ < 255) ++frames_this_tick_;
+  return true;
+}
+
+void SocketCanBoard::SendMit(int index, const fw::ServoCommand& cmd, bool safe) {
+  const can::MitCommand m = ToMitCommand(cmd, config_.kd_velocity_unm_s_per_rad);
+  if (!Transmit(can::EncodeMitCommand(config_.motors[index], m, nullptr))) return;
+  if (safe) {
+    ++stats_.safe_commands;
+  } else {
+    ++stats_.servo_commands;
+  }
+  if (commands_csv_ != nullptr) {
+    std::fprintf(commands_csv_, "%d,%d,%d,%d,%d\n", index + 1, m.position_urad, m.velocity_urad_s,
+                 m.kd_unm_s_per_rad, safe ? 1 : 0);
   }
 }
 
@@ -148,6 +174,7 @@ void SocketCanBoard::EndTick() {
   const uint8_t sent = frames_this_tick_;
   Transmit(can::Encode(can::LockstepDone{step_, sent, phase_}));
   log_.Flush();
+  if (commands_csv_ != nullptr) std::fflush(commands_csv_);
 }
 
 void SocketCanBoard::SendHello(uint32_t run_id) {
@@ -182,8 +209,7 @@ void SocketCanBoard::SendSafe() {
   fw::ServoCommand safe;  // enabled = false: velocity 0, damped
   for (int i = 0; i < fw::kNumServos; ++i) {
     safe.target = last_cmd_[i].target;
-    Transmit(can::EncodeMitCommand(config_.motors[i], ToMitCommand(safe, config_.kd_velocity_unm_s_per_rad), nullptr));
-    ++stats_.safe_commands;
+    SendMit(i, safe, true);
   }
 }
 
@@ -206,9 +232,7 @@ void SocketCanBoard::SendServoImpl(int index, const fw::ServoCommand& cmd) {
   last_cmd_[index] = cmd;
   // While a backend watchdog holds the servos safe, the controller's command is not sent.
   if ((fault_flags_ & kWatchdogFaults) != 0) return;
-  Transmit(can::EncodeMitCommand(config_.motors[index],
-                                 ToMitCommand(cmd, config_.kd_velocity_unm_s_per_rad), nullptr));
-  ++stats_.servo_commands;
+  SendMit(index, cmd, false);
 }
 
 void SocketCanBoard::PublishImpl(const fw::Telemetry& t) {

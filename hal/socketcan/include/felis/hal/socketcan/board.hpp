@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <string>
 
 #include "felis/can/decoder.hpp"
@@ -34,6 +35,9 @@ struct BoardConfig {
   uint32_t telemetry_every_ticks = 10;        // 100 Hz telemetry at the 1 kHz tick
   bool lockstep = false;
   std::string log_path;  // candump -L log of every frame; empty = no log
+  // CSV of every MIT command sent (servo,position_urad,velocity_urad_s,kd_unm_s_per_rad,safe),
+  // in bus order: what the controller asked for, to check the log against; empty = none.
+  std::string commands_csv_path;
 };
 
 struct BoardStats {
@@ -51,6 +55,9 @@ enum class TickStart : uint8_t { kReady, kTimeout, kEnd, kDown };
 class SocketCanBoard : public BoardBase<SocketCanBoard> {
  public:
   SocketCanBoard() = default;
+  ~SocketCanBoard();
+  SocketCanBoard(const SocketCanBoard&) = delete;
+  SocketCanBoard& operator=(const SocketCanBoard&) = delete;
   bool Open(const BoardConfig& config);
   const std::string& error() const { return error_; }
 
@@ -80,7 +87,8 @@ class SocketCanBoard : public BoardBase<SocketCanBoard> {
   uint32_t step() const { return step_; }
 
  private:
-  void Transmit(const can::Frame& f);
+  bool Transmit(const can::Frame& f);
+  void SendMit(int index, const fw::ServoCommand& cmd, bool safe);
   void Handle(const can::Frame& f, int64_t ts_ns);
   void Drain(int timeout_ms);
   void RunWatchdogs();
@@ -89,6 +97,7 @@ class SocketCanBoard : public BoardBase<SocketCanBoard> {
   BoardConfig config_;
   CanSocket socket_;
   CandumpLogger log_;
+  std::FILE* commands_csv_ = nullptr;
   can::Decoder decoder_{nullptr, 0};
   Watchdog imu_wd_;
   Watchdog servo_wd_[fw::kNumServos];
