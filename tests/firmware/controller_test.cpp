@@ -224,3 +224,47 @@ TEST(ControllerTest, ExtendedStateReadsJointAndRateFeatures) {
 
 }  // namespace
 }  // namespace felis::fw
+
+namespace felis::fw {
+namespace {
+
+// The training seam (ActionSelector): it sees the state and the greedy action at each
+// policy tick and its choice flies; an out-of-range choice is replaced by action 0.
+class ScriptedSelector : public ActionSelector {
+ public:
+  uint16_t SelectAction(uint32_t state_index, uint16_t greedy) override {
+    seen_state = state_index;
+    seen_greedy = greedy;
+    ++calls;
+    return next;
+  }
+  uint32_t seen_state = 0;
+  uint16_t seen_greedy = 0;
+  uint16_t next = 0;
+  int calls = 0;
+};
+
+TEST(ControllerTest, ActionSelectorChoosesAtPolicyTicks) {
+  Rig rig(test::ConstantPaperTable(7));
+  ScriptedSelector sel;
+  sel.next = 24;
+  rig.c().SetActionSelector(&sel);
+  for (int i = 0; i < 300; ++i) rig.Tick(kHeldAz);
+  EXPECT_EQ(sel.calls, 0);  // never while held
+  TickOutputs out;
+  for (int i = 0; i < 3; ++i) out = rig.Tick(0);
+  ASSERT_EQ(out.telemetry.phase, Phase::kFalling);
+  EXPECT_EQ(sel.calls, 1);
+  EXPECT_EQ(sel.seen_greedy, 7);
+  EXPECT_EQ(sel.seen_state, out.telemetry.state_index);
+  EXPECT_EQ(out.telemetry.action, 24);
+  EXPECT_EQ(out.cmd[0].target, BinaryAngle::FromDegrees(90));
+  EXPECT_EQ(out.cmd[1].target, BinaryAngle::FromDegrees(90));
+  sel.next = 25;  // not an action of this table
+  for (int i = 0; i < 100; ++i) out = rig.Tick(0);
+  EXPECT_EQ(sel.calls, 2);
+  EXPECT_EQ(out.telemetry.action, 0);
+}
+
+}  // namespace
+}  // namespace felis::fw

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "felis/fw/controller.hpp"
@@ -236,7 +237,13 @@ TEST_P(FallTraceTest, ReleaseAndImpactAtTheRightSample) {
   EXPECT_EQ(st.impact_tick, st.first_landed);
 }
 
-INSTANTIATE_TEST_SUITE_P(Plant, FallTraceTest, ::testing::Values("fall_180.csv", "fall_90.csv"));
+std::string TraceName(const ::testing::TestParamInfo<const char*>& p) {
+  const std::string file = p.param;
+  return file.substr(0, file.find('.'));  // fall_180.csv -> fall_180
+}
+
+INSTANTIATE_TEST_SUITE_P(Plant, FallTraceTest, ::testing::Values("fall_180.csv", "fall_90.csv"),
+                         TraceName);
 
 }  // namespace
 }  // namespace felis::fw

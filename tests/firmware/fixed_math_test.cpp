@@ -150,7 +150,8 @@ TEST(FixedMathTest, Normalize3GivesUnitVectorsAndRefusesZero) {
                           static_cast<int32_t>(rng()) >> sh};
     if (v[0] == 0 && v[1] == 0 && v[2] == 0) continue;
     ASSERT_TRUE(Normalize3(v, out));
-    const double n = std::sqrt(static_cast<double>(v[0]) * v[0] + static_cast<double>(v[1]) * v[1] + static_cast<double>(v[2]) * v[2]);
+    const double n = std::sqrt(static_cast<double>(v[0]) * v[0] + static_cast<double>(v[1]) * v[1] +
+                               static_cast<double>(v[2]) * v[2]);
     for (int k = 0; k < 3; ++k) {
       // Pre-scaling keeps 29 bits; a vector with few bits is exact up to the rounding.
       ASSERT_LE(std::fabs(out[k].raw() - v[k] / n * (1 << 30)), 4.0) << i;

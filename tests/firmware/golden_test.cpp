@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <iterator>
+#include <string>
 #include <vector>
 
 #include "golden_format.hpp"
@@ -80,9 +81,15 @@ TEST_P(GoldenTest, DetectsAChangedOutput) {
   EXPECT_FALSE(Replay(file.data(), file.size(), &c).file_ok);
 }
 
+std::string CaseName(const ::testing::TestParamInfo<Case>& p) {
+  const std::string file = p.param.trace;
+  return file.substr(0, file.find('.'));
+}
+
 INSTANTIATE_TEST_SUITE_P(Falls, GoldenTest,
                          ::testing::Values(Case{"golden_fall_180.bin", "fall_180.csv"},
-                                           Case{"golden_fall_90.bin", "fall_90.csv"}));
+                                           Case{"golden_fall_90.bin", "fall_90.csv"}),
+                         CaseName);
 
 }  // namespace
 }  // namespace felis::golden
