@@ -20,12 +20,12 @@ uint16_t QFunction::Greedy(uint32_t s) const {
   return best;
 }
 
-QFunction MakeQFunction(const fw::StateSpace& space, int num_actions) {
+QFunction MakeQFunction(const fw::StateSpace& space, int num_actions, double q_init) {
   QFunction f;
   f.space = space;
   f.num_states = fw::NumStates(space);
   f.num_actions = static_cast<uint16_t>(num_actions);
-  f.q.assign(size_t{f.num_states} * f.num_actions, 0.0);
+  f.q.assign(size_t{f.num_states} * f.num_actions, q_init);
   return f;
 }
 

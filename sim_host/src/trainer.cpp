@@ -36,7 +36,7 @@ Trainer::Trainer(const RobotParams& params, const SarsaConfig& cfg, const fw::St
                  InitialSampler sampler)
     : params_(params),
       cfg_(cfg),
-      q_(MakeQFunction(space, params.ActionCount())),
+      q_(MakeQFunction(space, params.ActionCount(), cfg.q_init)),
       sampler_(std::move(sampler)),
       shape_(PolicyFromBytes(ExportPolicy(space, q_.q, params.controller), "training table",
                              params)) {}

@@ -42,7 +42,8 @@ TEST(ClosedLoop, ASweepingPolicyRollsTheRobot) {
   const Flight bent = FlyClosedLoop(p, {180.0, 0.0, 1}, ConstantPolicy(p, 24));
   EXPECT_GT(std::abs(still.landing.psi_deg), 175.0);
   // Bending to (+90, +90) and holding twists the halves: the front body turns measurably.
-  EXPECT_GT(std::abs(std::abs(bent.landing.psi_deg) - 180.0) + std::abs(bent.landing.theta_deg), 5.0);
+  EXPECT_GT(std::abs(std::abs(bent.landing.psi_deg) - 180.0) + std::abs(bent.landing.theta_deg),
+            5.0);
 }
 
 TEST(ClosedLoop, CorruptOrMisfittingPolicyIsRefused) {
@@ -73,8 +74,9 @@ SarsaConfig SmallConfig() {
 }
 
 Trainer MakeTrainer(const SarsaConfig& c) {
-  return Trainer(DefaultRobotParams(), c, fw::PaperStateSpace(),
-                 [](uint64_t) { return PostureDeg{180.0, 0.0}; });
+  return Trainer(DefaultRobotParams(), c, fw::PaperStateSpace(), [](uint64_t) {
+    return PostureDeg{180.0, 0.0};
+  });
 }
 
 TEST(Sarsa, SameSeedSameTableWhateverTheThreadCount) {

@@ -103,6 +103,7 @@ CheckpointMeta LoadCheckpoint(const std::string& dir, felis::sim::QFunction* q,
     m.cfg.episodes = j.at("episodes").get<int>();
     m.cfg.batch = j.at("batch").get<int>();
     m.cfg.seed = j.at("seed").get<uint64_t>();
+    m.cfg.q_init = j.value("q_init", 0.0);
     m.episodes_done = j.at("episodes_done").get<int>();
     if (j.at("num_states").get<uint32_t>() != q->num_states ||
         j.at("num_actions").get<uint32_t>() != q->num_actions) {

@@ -29,6 +29,7 @@ struct TrainOptions {
   std::string out_dir = "out/train-paper";
   std::string resume_dir;
   double checkpoint_s = 10.0;
+  sim::SarsaConfig cfg;
 };
 
 void EnsureDirectory(const std::string& dir) {
@@ -57,13 +58,33 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
       ->check(CLI::Range(0, 256));
   app.add_option("--out", o->out_dir, "output directory: policy.qtab, learning.csv, checkpoint")
       ->capture_default_str();
+  app.add_option("--alpha", o->cfg.alpha, "Sarsa step size")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-6, 1.0));
+  app.add_option("--gamma", o->cfg.gamma, "discount per policy period")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--epsilon-start", o->cfg.epsilon_start, "exploration at the first episode")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--epsilon-end", o->cfg.epsilon_end, "exploration at the last episode")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--q-init", o->cfg.q_init, "initial Q value (above the best reward: optimistic)")
+      ->capture_default_str()
+      ->check(CLI::Range(-10.0, 10.0));
+  app.add_option("--batch", o->cfg.batch,
+                 "episodes per round (the result depends on it, not on "
+                 "--threads)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
   app.add_option("--resume", o->resume_dir, "continue the interrupted run in this directory");
   app.add_option("--checkpoint-every", o->checkpoint_s, "seconds between checkpoints")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 3600.0));
   return [&common, o]() {
     const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
-    sim::SarsaConfig cfg;
+    sim::SarsaConfig cfg = o->cfg;
     cfg.seed = o->seed;
     if (o->episodes > 0) cfg.episodes = o->episodes;
     const fw::StateSpace space = fw::PaperStateSpace();

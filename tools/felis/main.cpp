@@ -25,6 +25,11 @@ int main(int argc, char** argv) {
   add(train, felis::tools::AddTrainCommand(*train, common));
   CLI::App* eval = app.add_subcommand("eval", "fly a policy from many initial conditions");
   add(eval, felis::tools::AddEvalCommand(*eval, common));
+  CLI::App* plan = app.add_subcommand("plan", "search open-loop actions for the best landing: "
+                                       "the physical bound of a drop");
+  add(plan, felis::tools::AddPlanCommand(*plan, common));
+  CLI::App* demo = app.add_subcommand("demo", "fly, evaluate and write the report page");
+  add(demo, felis::tools::AddDemoCommand(*demo, common));
   CLI::App* params =
       app.add_subcommand("params", "print the robot parameter schema or check a file");
   add(params, felis::tools::AddParamsCommand(*params, common));

@@ -25,6 +25,7 @@ struct SarsaConfig {
   double gamma = 0.98;         // discount per policy period (0.1 s)
   double epsilon_start = 0.3;  // exploration, decaying linearly...
   double epsilon_end = 0.02;   // ...to this at the last episode
+  double q_init = 0.0;         // initial value of every entry (optimism explores)
   int episodes = 6000;
   int batch = 4;  // episodes per round (see above)
   uint64_t seed = 1;
@@ -50,7 +51,7 @@ struct QFunction {
   uint16_t Greedy(uint32_t s) const;  // lowest index among ties, as the firmware
 };
 
-QFunction MakeQFunction(const fw::StateSpace& space, int num_actions);
+QFunction MakeQFunction(const fw::StateSpace& space, int num_actions, double q_init = 0.0);
 
 // One (state, action) decision of an episode.
 struct Step {

@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: MIT
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "commands.hpp"
+#include "felis/sim/planner.hpp"
+#include "progress.hpp"
+
+namespace felis::tools {
+
+Runner AddPlanCommand(CLI::App& app, const CommonOptions& common) {
+  struct Options {
+    double psi0_deg = 180, theta0_deg = 0;
+    sim::PlanConfig cfg;
+    bool json = false;
+  };
+  auto o = std::make_shared<Options>();
+  app.add_option("--psi0", o->psi0_deg, "initial roll, deg")
+      ->capture_default_str()
+      ->check(CLI::Range(-180.0, 180.0));
+  app.add_option("--theta0", o->theta0_deg, "initial pitch, deg")
+      ->capture_default_str()
+      ->check(CLI::Range(-90.0, 90.0));
+  app.add_option("--beam", o->cfg.beam, "prefixes kept per policy period")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 200));
+  app.add_option("--refine", o->cfg.refine_sweeps, "coordinate-descent sweeps")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 10));
+  app.add_option("--threads", o->cfg.threads, "worker threads (default: all cores)")
+      ->check(CLI::Range(0, 256));
+  app.add_flag("--json", o->json, "print the result as JSON");
+  o->cfg.threads = 0;
+  return [&common, o]() {
+    const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
+    sim::PlanConfig cfg = o->cfg;
+    if (cfg.threads <= 0)
+      cfg.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    std::unique_ptr<Progress> progress;  // created once the search knows its size
+    const sim::PlanResult r =
+        sim::PlanDrop(params, {o->psi0_deg, o->theta0_deg, 1}, cfg, [&](long done, long total) {
+          if (!progress) progress = std::make_unique<Progress>("plan", total);
+          progress->Update(done, "sequences flown");
+        });
+    if (progress) progress->Finish();
+    nlohmann::json seq = r.actions;
+    if (o->json) {
+      std::printf("%s\n", nlohmann::json({{"psi0_deg", o->psi0_deg},
+                                          {"theta0_deg", o->theta0_deg},
+                                          {"actions", seq},
+                                          {"psi_deg", r.landing.psi_deg},
+                                          {"theta_deg", r.landing.theta_deg},
+                                          {"tilt_deg", r.landing.tilt_deg},
+                                          {"on_feet", r.landing.on_feet},
+                                          {"evaluations", r.evaluations}})
+                              .dump()
+                              .c_str());
+    } else {
+      std::printf(
+          "best of %ld open-loop sequences from (%.1f, %.1f) deg: tilt %.1f deg "
+          "(psi %.1f, theta %.1f, %s)\nactions %s\n",
+          r.evaluations, o->psi0_deg, o->theta0_deg, r.landing.tilt_deg, r.landing.psi_deg,
+          r.landing.theta_deg, r.landing.on_feet ? "on its feet" : "not on its feet",
+          seq.dump().c_str());
+    }
+    return 0;
+  };
+}
+
+}  // namespace felis::tools
