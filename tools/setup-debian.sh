@@ -17,7 +17,23 @@ packages=(
   # CAN: codec fuzzing, candump log tools, and the vcan VM (Debian's kernel has the CAN modules)
   clang-14 libclang-rt-14-dev can-utils python3-can qemu-system-x86 linux-image-amd64 busybox-static
   cpio kmod
+  # ---- demo report (tools/report; owner: demo): headless Chromium for its browser test, node
+  chromium nodejs
 )
+# ---- demo report: npm ships inside some nodejs builds (NodeSource) and as Debian's own package
+# otherwise; three and playwright-core then come from tools/report/package-lock.json (below).
+command -v npm >/dev/null 2>&1 || packages+=(npm)
+setup_report_packages() {
+  local dir
+  dir="$(cd "$(dirname "$0")" && pwd)/report"
+  if [ "$dir/node_modules/.package-lock.json" -nt "$dir/package-lock.json" ]; then
+    echo "setup: tools/report npm packages present"
+  else
+    echo "setup: npm ci in tools/report"
+    (cd "$dir" && npm ci --no-audit --no-fund)
+  fi
+}
+# ---- end demo report
 
 missing=()
 for p in "${packages[@]}"; do
@@ -25,6 +41,7 @@ for p in "${packages[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#packages[@]} Debian packages present"
+  setup_report_packages
   exit 0
 fi
 echo "setup: installing ${missing[*]}"
@@ -33,3 +50,4 @@ sudo_cmd=()
 export DEBIAN_FRONTEND=noninteractive
 "${sudo_cmd[@]}" apt-get update -qq
 "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+setup_report_packages
