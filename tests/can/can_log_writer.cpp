@@ -11,12 +11,16 @@
 
 int main(int argc, char** argv) {
   namespace can = felis::can;
-  if (argc != 2) return 2;
+  if (argc != 2) {
+    return 2;
+  }
   const std::string log = argv[1];
   const std::string csv = log.substr(0, log.rfind('.')) + "_commands.csv";
   felis::hal::socketcan::CandumpLogger logger;
   std::FILE* out = std::fopen(csv.c_str(), "w");
-  if (!logger.Open(log, "vcan0") || out == nullptr) return 1;
+  if (!logger.Open(log, "vcan0") || out == nullptr) {
+    return 1;
+  }
   std::fprintf(out, "servo,position_urad,velocity_urad_s,kd_unm_s_per_rad\n");
   int64_t t_ns = 1700000000000000000LL;
   const can::MotorConfig m[2] = {can::DefaultServoConfig(1), can::DefaultServoConfig(2)};
@@ -24,7 +28,8 @@ int main(int argc, char** argv) {
   for (int i = 0; i < 200; ++i) {
     x = x * 1103515245U + 12345U;  // LCG: reproducible values over (and beyond) the ranges
     can::MitCommand c;
-    c.position_urad = i == 0 ? -4000000 : (i == 1 ? 4000000 : static_cast<int32_t>(x % 8000001U) - 4000000);
+    c.position_urad =
+        i == 0 ? -4000000 : (i == 1 ? 4000000 : static_cast<int32_t>(x % 8000001U) - 4000000);
     c.velocity_urad_s = i == 2 ? 0 : static_cast<int32_t>((x >> 8) % 32000001U) - 16000000;
     c.kd_unm_s_per_rad = static_cast<int32_t>((x >> 4) % 500001U);
     logger.Log(t_ns, can::EncodeMitCommand(m[i % 2], c, nullptr));

@@ -25,19 +25,32 @@ Frame Reencode(const felis::can::Decoder& dec, const Message& m) {
   namespace c = felis::can;
   const c::MotorConfig& motor = dec.motor(m.motor_index);
   switch (m.kind) {
-    case Kind::kMitCommand: return c::EncodeMitCommand(motor, m.mit_command, nullptr);
-    case Kind::kMitSpecial: return c::EncodeMitSpecial(motor, m.mit_special);
-    case Kind::kMitReply: return c::EncodeMitReply(motor, m.mit_reply, nullptr);
-    case Kind::kImuGyro: return c::EncodeImuGyro(m.imu);
-    case Kind::kImuAccel: return c::EncodeImuAccel(m.imu);
-    case Kind::kTelemetryStatus: return c::Encode(m.status);
-    case Kind::kTelemetryAttitude: return c::Encode(m.attitude);
-    case Kind::kTelemetryServo: return c::Encode(m.servo);
-    case Kind::kTelemetryBus: return c::Encode(m.bus);
-    case Kind::kLockstepSync: return c::Encode(m.sync);
-    case Kind::kLockstepDone: return c::Encode(m.done);
-    case Kind::kLockstepControl: return c::Encode(m.control);
-    case Kind::kNone: break;
+    case Kind::kMitCommand:
+      return c::EncodeMitCommand(motor, m.mit_command, nullptr);
+    case Kind::kMitSpecial:
+      return c::EncodeMitSpecial(motor, m.mit_special);
+    case Kind::kMitReply:
+      return c::EncodeMitReply(motor, m.mit_reply, nullptr);
+    case Kind::kImuGyro:
+      return c::EncodeImuGyro(m.imu);
+    case Kind::kImuAccel:
+      return c::EncodeImuAccel(m.imu);
+    case Kind::kTelemetryStatus:
+      return c::Encode(m.status);
+    case Kind::kTelemetryAttitude:
+      return c::Encode(m.attitude);
+    case Kind::kTelemetryServo:
+      return c::Encode(m.servo);
+    case Kind::kTelemetryBus:
+      return c::Encode(m.bus);
+    case Kind::kLockstepSync:
+      return c::Encode(m.sync);
+    case Kind::kLockstepDone:
+      return c::Encode(m.done);
+    case Kind::kLockstepControl:
+      return c::Encode(m.control);
+    case Kind::kNone:
+      break;
   }
   std::abort();  // an ok decode always names a kind
 }
@@ -45,7 +58,9 @@ Frame Reencode(const felis::can::Decoder& dec, const Message& m) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  if (size < 3) return 0;
+  if (size < 3) {
+    return 0;
+  }
   const felis::can::MotorConfig motors[2] = {felis::can::DefaultServoConfig(1),
                                              felis::can::DefaultServoConfig(2)};
   felis::can::Decoder dec(motors, 2);
@@ -58,9 +73,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (dec.Decode(f, &m) == felis::can::Status::kOk) {
     // Trailing bytes beyond the DLC are not part of the frame.
     Frame g = Reencode(dec, m);
-    if (!SameBytes(f, g)) std::abort();
+    if (!SameBytes(f, g)) {
+      std::abort();
+    }
   }
   const auto& k = dec.counters();
-  if (k.ok + k.Errors() != 1) std::abort();
+  if (k.ok + k.Errors() != 1) {
+    std::abort();
+  }
   return 0;
 }

@@ -17,7 +17,9 @@ using Bytes = std::array<uint8_t, 8>;
 
 Bytes DataOf(const Frame& f) {
   Bytes b{};
-  for (int i = 0; i < 8; ++i) b[i] = f.data[i];
+  for (int i = 0; i < 8; ++i) {
+    b[i] = f.data[i];
+  }
   return b;
 }
 
@@ -25,7 +27,9 @@ Frame FrameOf(uint32_t id, uint8_t dlc, Bytes b) {
   Frame f;
   f.id = id;
   f.dlc = dlc;
-  for (int i = 0; i < 8; ++i) f.data[i] = b[i];
+  for (int i = 0; i < 8; ++i) {
+    f.data[i] = b[i];
+  }
   return f;
 }
 
@@ -169,8 +173,7 @@ TEST(Lockstep, FramesLayoutAndRanges) {
       bad.data[byte] = static_cast<uint8_t>(v);
       const bool valid = (byte == 0 && v >= 1 && v <= 4) || (byte == 1 && v == 1) ||
                          (byte == 2 && v <= 1) || (byte == 3 && v == 0);
-      EXPECT_EQ(Decode(bad, &dc), valid ? Status::kOk : Status::kOutOfRange)
-          << byte << " " << v;
+      EXPECT_EQ(Decode(bad, &dc), valid ? Status::kOk : Status::kOutOfRange) << byte << " " << v;
     }
   }
 }
@@ -217,15 +220,16 @@ TEST(Decoder, EveryIdOutsideThePlanIsUnknownAndEveryWrongDlcIsRejected) {
     uint32_t id;
     uint8_t dlc;
   };
-  const Known known[] = {{0x000, 6}, {0x001, 8}, {0x002, 8}, {0x020, 8}, {0x021, 8},
-                         {0x100, 8}, {0x101, 8}, {0x102, 8}, {0x103, 8}, {0x7F0, 5},
-                         {0x7F1, 6}, {0x7F2, 8}};
+  const Known known[] = {{0x000, 6}, {0x001, 8}, {0x002, 8}, {0x020, 8}, {0x021, 8}, {0x100, 8},
+                         {0x101, 8}, {0x102, 8}, {0x103, 8}, {0x7F0, 5}, {0x7F1, 6}, {0x7F2, 8}};
   Decoder dec(motors, 2);
   uint32_t unknown = 0;
   for (uint32_t id = 0; id <= 0x7FF; ++id) {
     const Known* k = nullptr;
     for (const Known& c : known) {
-      if (c.id == id) k = &c;
+      if (c.id == id) {
+        k = &c;
+      }
     }
     for (int dlc = 0; dlc <= 15; ++dlc) {
       const Status s = dec.Decode(FrameOf(id, static_cast<uint8_t>(dlc), {}), nullptr);

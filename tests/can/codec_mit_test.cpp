@@ -16,7 +16,9 @@ using Bytes = std::array<uint8_t, 8>;
 
 Bytes DataOf(const Frame& f) {
   Bytes b{};
-  for (int i = 0; i < 8; ++i) b[i] = f.data[i];
+  for (int i = 0; i < 8; ++i) {
+    b[i] = f.data[i];
+  }
   return b;
 }
 
@@ -24,7 +26,9 @@ Frame FrameOf(uint32_t id, uint8_t dlc, Bytes b) {
   Frame f;
   f.id = id;
   f.dlc = dlc;
-  for (int i = 0; i < 8; ++i) f.data[i] = b[i];
+  for (int i = 0; i < 8; ++i) {
+    f.data[i] = b[i];
+  }
   return f;
 }
 
@@ -128,13 +132,14 @@ TEST(MitSpecial, SevenFfBytesWithAnotherLastByteIsAnOrdinaryCommand) {
 
 TEST(MitCommand, RejectsEveryWrongDlcAndForeignId) {
   for (uint8_t dlc = 0; dlc <= 8; ++dlc) {
-    if (dlc == 8) continue;
+    if (dlc == 8) {
+      continue;
+    }
     EXPECT_EQ(DecodeMitCommand(kServo1, FrameOf(1, dlc, {}), nullptr, nullptr), Status::kWrongDlc)
         << dlc;
   }
   EXPECT_EQ(DecodeMitCommand(kServo1, FrameOf(2, 8, {}), nullptr, nullptr), Status::kUnknownId);
-  EXPECT_EQ(DecodeMitCommand(kServo1, FrameOf(0x101, 8, {}), nullptr, nullptr),
-            Status::kUnknownId);
+  EXPECT_EQ(DecodeMitCommand(kServo1, FrameOf(0x101, 8, {}), nullptr, nullptr), Status::kUnknownId);
 }
 
 // Reply from node 2: p = 0 -> 0x8000, v = -16 rad/s -> 0x000, t = +0.5 N m -> 0xFFF.
@@ -171,26 +176,27 @@ TEST(MitReply, RejectsUnknownNodeWrongDlcAndWrongId) {
   f.dlc = 6;
   f.id = 1;
   EXPECT_EQ(DecodeMitReply(motors, 2, f, nullptr, nullptr), Status::kUnknownId);
-  EXPECT_EQ(DecodeMitReply(nullptr, 2, EncodeMitReply(kServo1, MitReply{}, nullptr), nullptr,
-                           nullptr),
-            Status::kUnknownId);
+  EXPECT_EQ(
+      DecodeMitReply(nullptr, 2, EncodeMitReply(kServo1, MitReply{}, nullptr), nullptr, nullptr),
+      Status::kUnknownId);
 }
 
 TEST(MitRoundTrip, EveryRawCommandFieldSurvivesDecodeThenEncode) {
   // encode(decode(raw)) == raw for all 2^16 positions (and the 12-bit fields ride along).
   for (uint32_t raw = 0; raw < 65536; ++raw) {
     const uint32_t r12 = raw & 0xFFFU;
-    Frame f = FrameOf(1, 8,
-                      {static_cast<uint8_t>(raw >> 8), static_cast<uint8_t>(raw),
-                       static_cast<uint8_t>(r12 >> 4),
-                       static_cast<uint8_t>(((r12 & 0xF) << 4) | (0xFFF - r12) >> 8),
-                       static_cast<uint8_t>(0xFFF - r12), static_cast<uint8_t>(r12 >> 4),
-                       static_cast<uint8_t>(((r12 & 0xF) << 4) | (r12 >> 8)),
-                       static_cast<uint8_t>(r12)});
+    Frame f = FrameOf(
+        1, 8,
+        {static_cast<uint8_t>(raw >> 8), static_cast<uint8_t>(raw), static_cast<uint8_t>(r12 >> 4),
+         static_cast<uint8_t>(((r12 & 0xF) << 4) | (0xFFF - r12) >> 8),
+         static_cast<uint8_t>(0xFFF - r12), static_cast<uint8_t>(r12 >> 4),
+         static_cast<uint8_t>(((r12 & 0xF) << 4) | (r12 >> 8)), static_cast<uint8_t>(r12)});
     MitCommand d;
     MitSpecial s = MitSpecial::kNone;
     ASSERT_EQ(DecodeMitCommand(kServo1, f, &d, &s), Status::kOk);
-    if (s != MitSpecial::kNone) continue;
+    if (s != MitSpecial::kNone) {
+      continue;
+    }
     bool sat = false;
     const Frame g = EncodeMitCommand(kServo1, d, &sat);
     ASSERT_FALSE(sat) << raw;

@@ -7,9 +7,9 @@
 #include <cstdint>
 #include <string>
 
+#include "felis/can/decoder.hpp"
 #include "felis/can/messages.hpp"
 #include "felis/can/mit.hpp"
-#include "felis/can/decoder.hpp"
 #include "felis/hal/socketcan/bus_model.hpp"
 #include "felis/hal/socketcan/can_socket.hpp"
 #include "felis/hal/socketcan/candump_log.hpp"
@@ -30,7 +30,9 @@ TEST(Candump, StandardFrameLine) {
   f.id = 0x1;
   f.dlc = 8;
   const uint8_t d[8] = {0x80, 0x00, 0x80, 0x00, 0x00, 0x00, 0x08, 0x0A};
-  for (int i = 0; i < 8; ++i) f.data[i] = d[i];
+  for (int i = 0; i < 8; ++i) {
+    f.data[i] = d[i];
+  }
   EXPECT_EQ(Line(1700000000123456789LL, f), "(1700000000.123456) vcan0 001#800080000000080A\n");
 }
 
@@ -175,7 +177,9 @@ class SocketPairTest : public ::testing::Test {
 TEST_F(SocketPairTest, FullQueueIsRetriedWithinTheBudgetThenDroppedAndCounted) {
   const can::Frame f = can::Encode(can::TelemetryBus{1, 2, 3, 4});
   int sent = 0;
-  while (sock_.Send(f, 0) == SendResult::kOk) ++sent;  // fill the peer's receive queue
+  while (sock_.Send(f, 0) == SendResult::kOk) {
+    ++sent;  // fill the peer's receive queue
+  }
   ASSERT_GT(sent, 0);
   EXPECT_EQ(sock_.stats().tx_dropped, 1U);
   const int64_t t0 = MonotonicNs();

@@ -35,14 +35,14 @@ namespace fw = felis::fw;
 namespace {
 
 int g_failures = 0;
-#define CHECK(cond, ...)                                         \
-  do {                                                           \
-    if (!(cond)) {                                               \
-      ++g_failures;                                              \
+#define CHECK(cond, ...)                                                  \
+  do {                                                                    \
+    if (!(cond)) {                                                        \
+      ++g_failures;                                                       \
       std::printf("CHECK FAILED %s:%d: %s: ", __FILE__, __LINE__, #cond); \
-      std::printf(__VA_ARGS__);                                  \
-      std::printf("\n");                                         \
-    }                                                            \
+      std::printf(__VA_ARGS__);                                           \
+      std::printf("\n");                                                  \
+    }                                                                     \
   } while (0)
 
 std::string g_iface = "vcan0";
@@ -51,22 +51,30 @@ std::string g_log_dir = "/tmp";
 pid_t StartPeer(const felis::hil::PeerOptions& o) {
   std::fflush(stdout);
   const pid_t pid = fork();
-  if (pid == 0) _exit(felis::hil::RunPeer(o));
+  if (pid == 0) {
+    _exit(felis::hil::RunPeer(o));
+  }
   usleep(100000);  // let the peer bind before the first frame
   return pid;
 }
 
 int StopPeer(pid_t pid, bool kill_it) {
-  if (kill_it) kill(pid, SIGKILL);
+  if (kill_it) {
+    kill(pid, SIGKILL);
+  }
   int st = 0;
   waitpid(pid, &st, 0);
-  if (kill_it) return 0;
+  if (kill_it) {
+    return 0;
+  }
   return WIFEXITED(st) ? WEXITSTATUS(st) : 100;
 }
 
 void SleepUntil(int64_t t_ns) {
   const int64_t now = sc::MonotonicNs();
-  if (t_ns > now) usleep(static_cast<useconds_t>((t_ns - now) / 1000));
+  if (t_ns > now) {
+    usleep(static_cast<useconds_t>((t_ns - now) / 1000));
+  }
 }
 
 void TestRawSockets() {
@@ -81,7 +89,8 @@ void TestRawSockets() {
   CHECK(b.Receive(&f, &ts, 1000) == sc::RecvResult::kFrame, "filtered receive");
   CHECK(f.id == can::kImuGyroId, "filter let 0x%X through (only 0x020 expected)", f.id);
   const int64_t age_ms = (sc::RealtimeNs() - ts) / 1'000'000;
-  CHECK(age_ms >= 0 && age_ms < 1000, "kernel timestamp %lld ms old", static_cast<long long>(age_ms));
+  CHECK(age_ms >= 0 && age_ms < 1000, "kernel timestamp %lld ms old",
+        static_cast<long long>(age_ms));
   CHECK(b.Receive(&f, &ts, 50) == sc::RecvResult::kNone, "nothing else may pass the filter");
   std::printf("raw: filtered delivery and kernel timestamps OK\n");
 }
@@ -124,10 +133,12 @@ void TestRoundTrip() {
   if (!rtt_us.empty()) {
     std::sort(rtt_us.begin(), rtt_us.end());
     auto pct = [&](double p) {
-      return rtt_us[std::min(rtt_us.size() - 1, static_cast<size_t>(p * static_cast<double>(rtt_us.size())))];
+      return rtt_us[std::min(rtt_us.size() - 1,
+                             static_cast<size_t>(p * static_cast<double>(rtt_us.size())))];
     };
-    std::printf("LATENCY mit round trip over %zu frames (us): min %.1f median %.1f p99 %.1f max %.1f\n",
-                rtt_us.size(), rtt_us.front(), pct(0.5), pct(0.99), rtt_us.back());
+    std::printf(
+        "LATENCY mit round trip over %zu frames (us): min %.1f median %.1f p99 %.1f max %.1f\n",
+        rtt_us.size(), rtt_us.front(), pct(0.5), pct(0.99), rtt_us.back());
   }
   // Pipelined: keep 16 commands outstanding; frames/s counts both directions.
   const int total = 5000, window = 16;
@@ -135,12 +146,16 @@ void TestRoundTrip() {
   const int64_t t0 = sc::MonotonicNs();
   while (received < total) {
     while (sent < total && sent - received < window) {
-      if (s.Send(can::EncodeMitCommand(m1, can::MitCommand{}, nullptr)) != sc::SendResult::kOk) break;
+      if (s.Send(can::EncodeMitCommand(m1, can::MitCommand{}, nullptr)) != sc::SendResult::kOk) {
+        break;
+      }
       ++sent;
     }
     can::Frame r;
     int64_t ts = 0;
-    if (s.Receive(&r, &ts, 1000) != sc::RecvResult::kFrame) break;
+    if (s.Receive(&r, &ts, 1000) != sc::RecvResult::kFrame) {
+      break;
+    }
     ++received;
   }
   const double secs = static_cast<double>(sc::MonotonicNs() - t0) / 1e9;
@@ -168,7 +183,9 @@ void TestBoardRealTimeAndWatchdogs() {
   CHECK(board.Open(cfg), "%s", board.error().c_str());
   std::FILE* cmd_csv = std::fopen((g_log_dir + "/hil_realtime_commands.csv").c_str(), "w");
   CHECK(cmd_csv != nullptr, "commands csv");
-  if (cmd_csv) std::fprintf(cmd_csv, "servo,position_urad,velocity_urad_s,kd_unm_s_per_rad\n");
+  if (cmd_csv) {
+    std::fprintf(cmd_csv, "servo,position_urad,velocity_urad_s,kd_unm_s_per_rad\n");
+  }
   // Wall-clock phases: 600 ms alive, then 400 ms with the peer stopped. Ticks are nominally
   // 1 ms, but a loaded TCG host can stall the VM for tens of ms, so the fault latencies are
   // measured on the clock, not in ticks.
@@ -186,12 +203,16 @@ void TestBoardRealTimeAndWatchdogs() {
       kill(pid, SIGSTOP);  // the peer goes silent: no IMU, no replies
       t_stop = sc::MonotonicNs();
     }
-    if (t_stop != 0 && now - t_stop >= silent_ns) break;
+    if (t_stop != 0 && now - t_stop >= silent_ns) {
+      break;
+    }
     board.BeginTick(0);
     fw::ImuSample imu;
     fw::ServoFeedback fb;
     board.PollImu(&imu);
-    for (int i = 0; i < 2; ++i) board.PollServo(i, &fb);
+    for (int i = 0; i < 2; ++i) {
+      board.PollServo(i, &fb);
+    }
     if (tick % 20 == 0) {
       for (int i = 0; i < 2; ++i) {
         fw::ServoCommand c;
@@ -199,7 +220,9 @@ void TestBoardRealTimeAndWatchdogs() {
         c.velocity_rad_s = fw::Q16::FromRaw((tick * 97 % 400000) - 200000 + i * 1000);
         c.target = fw::BinaryAngle::FromSigned(tick * 1000000 * (i == 0 ? 1 : -1));
         board.SendServo(i, c);
-        if (t_stop == 0) ++commands_alive[i];
+        if (t_stop == 0) {
+          ++commands_alive[i];
+        }
         if (cmd_csv && (board.fault_flags() & 0x0F) == 0) {
           const can::MitCommand m = sc::ToMitCommand(c, cfg.kd_velocity_unm_s_per_rad);
           std::fprintf(cmd_csv, "%d,%d,%d,%d\n", i + 1, m.position_urad, m.velocity_urad_s,
@@ -212,7 +235,9 @@ void TestBoardRealTimeAndWatchdogs() {
     board.Publish(tel);
     const uint8_t f = board.fault_flags();
     const int64_t after = sc::MonotonicNs();
-    if (t_stop == 0 && tick >= 50) faults_while_alive |= f;
+    if (t_stop == 0 && tick >= 50) {
+      faults_while_alive |= f;
+    }
     const int64_t board_ns = int64_t{board.NowUs()} * 1000;
     if (t_stop != 0 && imu_fault_ns < 0 && (f & can::kFaultImuStale)) {
       imu_fault_ns = after - t_stop;
@@ -221,14 +246,18 @@ void TestBoardRealTimeAndWatchdogs() {
     if (t_stop != 0 && servo_fault_ns < 0 && (f & can::kFaultServo1Stale) &&
         (f & can::kFaultServo2Stale)) {
       servo_fault_ns = after - t_stop;
-      servo_fault_age_ns = board_ns - std::min(board.servo_watchdog(0).last_ns(),
-                                               board.servo_watchdog(1).last_ns());
+      servo_fault_age_ns =
+          board_ns - std::min(board.servo_watchdog(0).last_ns(), board.servo_watchdog(1).last_ns());
     }
     next += 1'000'000;
     SleepUntil(next);
-    if (sc::MonotonicNs() - next > 5'000'000) next = sc::MonotonicNs();  // stalled: no burst
+    if (sc::MonotonicNs() - next > 5'000'000) {
+      next = sc::MonotonicNs();  // stalled: no burst
+    }
   }
-  if (cmd_csv) std::fclose(cmd_csv);
+  if (cmd_csv) {
+    std::fclose(cmd_csv);
+  }
   const sc::BoardStats& st = board.stats();
   std::printf("board: %llu IMU samples (%llu lost), replies %llu/%llu, %llu commands, %llu safe\n",
               static_cast<unsigned long long>(st.imu_samples),
@@ -253,16 +282,23 @@ void TestBoardRealTimeAndWatchdogs() {
   // A fault is raised no earlier than the timeout after the last sample/reply and within 50 ms
   // of it; seen from the stop, within timeout + 50 ms.
   const long long imu_ms = imu_fault_ns / 1'000'000, servo_ms = servo_fault_ns / 1'000'000;
-  const long long imu_age = imu_fault_age_ns / 1'000'000, servo_age = servo_fault_age_ns / 1'000'000;
-  const long long imu_to = cfg.imu_timeout_ns / 1'000'000, servo_to = cfg.servo_timeout_ns / 1'000'000;
-  std::printf("WATCHDOG silent peer: IMU fault %lld ms after the stop, %lld ms after the last sample "
-              "(timeout %lld); servo fault %lld ms after the stop, %lld ms after the last reply "
-              "(timeout %lld)\n", imu_ms, imu_age, imu_to, servo_ms, servo_age, servo_to);
+  const long long imu_age = imu_fault_age_ns / 1'000'000,
+                  servo_age = servo_fault_age_ns / 1'000'000;
+  const long long imu_to = cfg.imu_timeout_ns / 1'000'000,
+                  servo_to = cfg.servo_timeout_ns / 1'000'000;
+  std::printf(
+      "WATCHDOG silent peer: IMU fault %lld ms after the stop, %lld ms after the last sample "
+      "(timeout %lld); servo fault %lld ms after the stop, %lld ms after the last reply "
+      "(timeout %lld)\n",
+      imu_ms, imu_age, imu_to, servo_ms, servo_age, servo_to);
   CHECK(imu_fault_ns >= 0 && imu_ms <= imu_to + 50, "IMU fault %lld ms after stop", imu_ms);
-  CHECK(servo_fault_ns >= 0 && servo_ms <= servo_to + 50, "servo fault %lld ms after stop", servo_ms);
+  CHECK(servo_fault_ns >= 0 && servo_ms <= servo_to + 50, "servo fault %lld ms after stop",
+        servo_ms);
   CHECK(imu_age >= imu_to && imu_age <= imu_to + 50, "IMU fault at age %lld ms", imu_age);
-  CHECK(servo_age >= servo_to && servo_age <= servo_to + 50, "servo fault at age %lld ms", servo_age);
-  CHECK(st.safe_commands >= 2, "safe commands %llu", static_cast<unsigned long long>(st.safe_commands));
+  CHECK(servo_age >= servo_to && servo_age <= servo_to + 50, "servo fault at age %lld ms",
+        servo_age);
+  CHECK(st.safe_commands >= 2, "safe commands %llu",
+        static_cast<unsigned long long>(st.safe_commands));
   // The last servo frames on the bus must be safe commands: kp = 0, velocity within one step of 0.
   const can::MotorConfig motors[2] = {can::DefaultServoConfig(1), can::DefaultServoConfig(2)};
   can::Decoder dec(motors, 2);
@@ -271,7 +307,9 @@ void TestBoardRealTimeAndWatchdogs() {
   can::Message last[2];
   while (monitor.Receive(&f, &ts, 0) == sc::RecvResult::kFrame) {
     can::Message m;
-    if (dec.Decode(f, &m) == can::Status::kOk && m.kind == can::Kind::kMitCommand) last[m.motor_index] = m;
+    if (dec.Decode(f, &m) == can::Status::kOk && m.kind == can::Kind::kMitCommand) {
+      last[m.motor_index] = m;
+    }
   }
   for (int i = 0; i < 2; ++i) {
     CHECK(last[i].kind == can::Kind::kMitCommand && last[i].mit_command.kp_unm_per_rad == 0 &&
@@ -289,7 +327,8 @@ void TestInterfaceDownUp() {
   }
   sc::CanSocket s;
   CHECK(s.Open(g_iface, {}), "%s", s.error().c_str());
-  const std::string down = "ip link set " + g_iface + " down", up = "ip link set " + g_iface + " up";
+  const std::string down = "ip link set " + g_iface + " down",
+                    up = "ip link set " + g_iface + " up";
   CHECK(std::system(down.c_str()) == 0, "%s", down.c_str());
   const sc::SendResult r = s.Send(can::Encode(can::TelemetryBus{}));
   CHECK(r == sc::SendResult::kDown, "send while down gave %d", static_cast<int>(r));
@@ -329,7 +368,9 @@ void TestLockstep() {
       ++hellos;
       continue;
     }
-    if (t != sc::TickStart::kReady) break;
+    if (t != sc::TickStart::kReady) {
+      break;
+    }
     fw::ImuSample imu;
     const bool fresh = board.PollImu(&imu);
     if (board.step() != expected || board.NowUs() != expected * 1000U || !fresh ||
@@ -340,7 +381,9 @@ void TestLockstep() {
       fw::ServoCommand c;
       c.enabled = true;
       c.velocity_rad_s = fw::Q16::FromInt(1);
-      for (int i = 0; i < 2; ++i) board.SendServo(i, c);
+      for (int i = 0; i < 2; ++i) {
+        board.SendServo(i, c);
+      }
     }
     board.EndTick();
     ++expected;
@@ -356,14 +399,18 @@ void TestLockstep() {
 }
 
 std::string FindFelisFw() {
-  if (const char* env = std::getenv("FELIS_FW")) return env;
+  if (const char* env = std::getenv("FELIS_FW")) {
+    return env;
+  }
   char self[4096];
   const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
   if (n > 0) {
     self[n] = '\0';
     std::string dir(self);
     dir = dir.substr(0, dir.rfind('/'));
-    if (access((dir + "/felis-fw").c_str(), X_OK) == 0) return dir + "/felis-fw";
+    if (access((dir + "/felis-fw").c_str(), X_OK) == 0) {
+      return dir + "/felis-fw";
+    }
   }
   return "/aux/felis-fw";
 }
@@ -377,18 +424,24 @@ void TestFelisFwLockstep() {
   const std::string bin = FindFelisFw();
   const std::string log = g_log_dir + "/felis_fw_lockstep.log";
   CHECK(access(bin.c_str(), X_OK) == 0, "felis-fw not found at %s", bin.c_str());
-  if (access(bin.c_str(), X_OK) != 0) return;
+  if (access(bin.c_str(), X_OK) != 0) {
+    return;
+  }
   sc::CanSocket s;
-  CHECK(s.Open(g_iface, {{1}, {2}, {can::kLockstepDoneId}, {can::kLockstepControlId},
-                         {can::kTelemetryStatusId}, {can::kTelemetryAttitudeId},
+  CHECK(s.Open(g_iface, {{1},
+                         {2},
+                         {can::kLockstepDoneId},
+                         {can::kLockstepControlId},
+                         {can::kTelemetryStatusId},
+                         {can::kTelemetryAttitudeId},
                          {can::kTelemetryServoId}}),
         "%s", s.error().c_str());
   std::fflush(stdout);
   const pid_t pid = fork();
   if (pid == 0) {
     const std::string csv = g_log_dir + "/felis_fw_lockstep_commands.csv";
-    execl(bin.c_str(), "felis-fw", "--can", g_iface.c_str(), "--zero-table", "--lockstep",
-          "--log", log.c_str(), "--commands", csv.c_str(), static_cast<char*>(nullptr));
+    execl(bin.c_str(), "felis-fw", "--can", g_iface.c_str(), "--zero-table", "--lockstep", "--log",
+          log.c_str(), "--commands", csv.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   const can::MotorConfig motors[2] = {can::DefaultServoConfig(1), can::DefaultServoConfig(2)};
@@ -411,15 +464,21 @@ void TestFelisFwLockstep() {
   const int64_t t0 = sc::MonotonicNs();
   for (uint32_t k = 0; k < steps; ++k) {
     int16_t az = -512;
-    if (k >= 100) az = 0;
-    if (k >= 400) az = 20000;
-    if (k >= 405) az = 512;
+    if (k >= 100) {
+      az = 0;
+    }
+    if (k >= 400) {
+      az = 20000;
+    }
+    if (k >= 405) {
+      az = 512;
+    }
     const uint16_t seq = static_cast<uint16_t>(k);
     s.Send(can::EncodeImuGyro(can::ImuVector{seq, {0, 0, 0}}));
     s.Send(can::EncodeImuAccel(can::ImuVector{seq, {0, 0, az}}));
     for (int i = 0; i < 2; ++i) {
-      s.Send(can::EncodeMitReply(motors[i], can::MitReply{motors[i].node_id, last[i].position_urad, 0, 0},
-                                 nullptr));
+      s.Send(can::EncodeMitReply(
+          motors[i], can::MitReply{motors[i].node_id, last[i].position_urad, 0, 0}, nullptr));
     }
     s.Send(can::Encode(can::LockstepSync{k, 4}));
     uint32_t frames = 0;
@@ -429,20 +488,32 @@ void TestFelisFwLockstep() {
         k = steps;
         break;
       }
-      if (dec.Decode(f, &m) != can::Status::kOk) continue;
+      if (dec.Decode(f, &m) != can::Status::kOk) {
+        continue;
+      }
       if (m.kind == can::Kind::kLockstepDone) {
         done = true;
-        if (m.done.step != k || m.done.data_frames != frames) ++bad_done;
-        if (m.done.phase == can::Phase::kFalling && release_step < 0) release_step = static_cast<int>(k);
-        if (m.done.phase == can::Phase::kLanded && landed_step < 0) landed_step = static_cast<int>(k);
-        if (m.done.phase == can::Phase::kFault) ++fault_steps;
+        if (m.done.step != k || m.done.data_frames != frames) {
+          ++bad_done;
+        }
+        if (m.done.phase == can::Phase::kFalling && release_step < 0) {
+          release_step = static_cast<int>(k);
+        }
+        if (m.done.phase == can::Phase::kLanded && landed_step < 0) {
+          landed_step = static_cast<int>(k);
+        }
+        if (m.done.phase == can::Phase::kFault) {
+          ++fault_steps;
+        }
         continue;
       }
       ++frames;
       if (m.kind == can::Kind::kMitCommand) {
         ++commands;
         last[m.motor_index] = m.mit_command;
-        if (std::abs(m.mit_command.velocity_urad_s) > 100000) ++moving;
+        if (std::abs(m.mit_command.velocity_urad_s) > 100000) {
+          ++moving;
+        }
       } else if (m.kind == can::Kind::kTelemetryStatus) {
         ++telemetry;
       }
@@ -453,9 +524,10 @@ void TestFelisFwLockstep() {
   s.Send(can::Encode(end));
   const double secs = static_cast<double>(sc::MonotonicNs() - t0) / 1e9;
   const int rc = StopPeer(pid, false);
-  std::printf("FELIS_FW lockstep: %u steps in %.3f s, release seen at step %d, landed at %d, "
-              "%d servo commands (%d moving), %d telemetry status frames, exit %d\n",
-              steps, secs, release_step, landed_step, commands, moving, telemetry, rc);
+  std::printf(
+      "FELIS_FW lockstep: %u steps in %.3f s, release seen at step %d, landed at %d, "
+      "%d servo commands (%d moving), %d telemetry status frames, exit %d\n",
+      steps, secs, release_step, landed_step, commands, moving, telemetry, rc);
   CHECK(rc == 0, "felis-fw exit %d", rc);
   CHECK(bad_done == 0, "%u DONE frames with a wrong step or frame count", bad_done);
   CHECK(fault_steps == 0, "felis-fw in fault for %u steps", fault_steps);
@@ -473,8 +545,12 @@ void TestFelisFwLockstep() {
 
 int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::strcmp(argv[i], "--iface") == 0) g_iface = argv[i + 1];
-    if (std::strcmp(argv[i], "--log-dir") == 0) g_log_dir = argv[i + 1];
+    if (std::strcmp(argv[i], "--iface") == 0) {
+      g_iface = argv[i + 1];
+    }
+    if (std::strcmp(argv[i], "--log-dir") == 0) {
+      g_log_dir = argv[i + 1];
+    }
   }
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   TestRawSockets();
@@ -483,6 +559,7 @@ int main(int argc, char** argv) {
   TestInterfaceDownUp();
   TestLockstep();
   TestFelisFwLockstep();
-  std::printf(g_failures == 0 ? "HIL_SOCKETCAN PASS\n" : "HIL_SOCKETCAN FAIL (%d checks)\n", g_failures);
+  std::printf(g_failures == 0 ? "HIL_SOCKETCAN PASS\n" : "HIL_SOCKETCAN FAIL (%d checks)\n",
+              g_failures);
   return g_failures == 0 ? 0 : 1;
 }

@@ -54,7 +54,9 @@ int RunPeer(const PeerOptions& o) {
   }
   // Lockstep: wait for HELLO, then per step: IMU, both replies, SYNC; wait for DONE(step).
   for (;;) {
-    if (s.Receive(&f, &ts, 5000) != sc::RecvResult::kFrame) return 3;
+    if (s.Receive(&f, &ts, 5000) != sc::RecvResult::kFrame) {
+      return 3;
+    }
     if (dec.Decode(f, &m) == can::Status::kOk && m.kind == can::Kind::kLockstepControl &&
         m.control.op == can::LockstepOp::kHello) {
       break;
@@ -70,11 +72,19 @@ int RunPeer(const PeerOptions& o) {
     s.Send(can::Encode(can::LockstepSync{step, 4}));
     bool done = false;
     while (!done) {
-      if (s.Receive(&f, &ts, 2000) != sc::RecvResult::kFrame) return 4;  // controller silent
-      if (dec.Decode(f, &m) != can::Status::kOk) continue;
-      if (m.kind == can::Kind::kMitCommand) last[m.motor_index] = m.mit_command;
+      if (s.Receive(&f, &ts, 2000) != sc::RecvResult::kFrame) {
+        return 4;  // controller silent
+      }
+      if (dec.Decode(f, &m) != can::Status::kOk) {
+        continue;
+      }
+      if (m.kind == can::Kind::kMitCommand) {
+        last[m.motor_index] = m.mit_command;
+      }
       if (m.kind == can::Kind::kLockstepDone) {
-        if (m.done.step != step) ++errors;
+        if (m.done.step != step) {
+          ++errors;
+        }
         done = true;
       }
     }

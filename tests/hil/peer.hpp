@@ -11,10 +11,10 @@ namespace felis::hil {
 
 struct PeerOptions {
   std::string iface = "vcan0";
-  bool imu = true;           // publish IMU frames at 1 kHz (real time mode)
-  bool lockstep = false;     // drive a lockstep run instead (steps, then CONTROL end)
+  bool imu = true;        // publish IMU frames at 1 kHz (real time mode)
+  bool lockstep = false;  // drive a lockstep run instead (steps, then CONTROL end)
   uint32_t lockstep_steps = 0;
-  int run_ms = 1000;         // real-time mode: how long to run
+  int run_ms = 1000;  // real-time mode: how long to run
 };
 
 // Runs the peer; returns the child's exit code (0 = every check in the peer passed).

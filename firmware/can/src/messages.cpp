@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "felis/can/messages.hpp"
 
+#include <cstddef>
+
 namespace felis::can {
 namespace {
 
@@ -13,28 +15,40 @@ Frame Make(uint32_t id, uint8_t dlc) {
 
 // ID first, then DLC: a frame on another ID is "unknown" to this decoder whatever its length.
 Status Check(const Frame& f, uint32_t id, uint8_t dlc) {
-  if (f.id != id) return Status::kUnknownId;
-  if (f.dlc != dlc) return Status::kWrongDlc;
+  if (f.id != id) {
+    return Status::kUnknownId;
+  }
+  if (f.dlc != dlc) {
+    return Status::kWrongDlc;
+  }
   return Status::kOk;
 }
 
 Frame EncodeImu(uint32_t id, const ImuVector& v) {
   Frame f = Make(id, 8);
   PutU16Le(&f.data[0], v.seq);
-  for (int i = 0; i < 3; ++i) PutI16Le(&f.data[2 + 2 * i], v.raw[i]);
+  for (int i = 0; i < 3; ++i) {
+    PutI16Le(&f.data[2 + 2 * i], v.raw[i]);
+  }
   return f;
 }
 
 Status DecodeImu(uint32_t id, const Frame& f, ImuVector* out) {
   const Status s = Check(f, id, 8);
-  if (s != Status::kOk) return s;
+  if (s != Status::kOk) {
+    return s;
+  }
   ImuVector v;
   v.seq = GetU16Le(&f.data[0]);
   for (int i = 0; i < 3; ++i) {
     v.raw[i] = GetI16Le(&f.data[2 + 2 * i]);
-    if (v.raw[i] == kImuInvalidRaw) return Status::kOutOfRange;
+    if (v.raw[i] == kImuInvalidRaw) {
+      return Status::kOutOfRange;
+    }
   }
-  if (out != nullptr) *out = v;
+  if (out != nullptr) {
+    *out = v;
+  }
   return Status::kOk;
 }
 
@@ -42,28 +56,48 @@ Status DecodeImu(uint32_t id, const Frame& f, ImuVector* out) {
 
 const char* StatusName(Status status) {
   switch (status) {
-    case Status::kOk: return "ok";
-    case Status::kWrongDlc: return "wrong_dlc";
-    case Status::kUnknownId: return "unknown_id";
-    case Status::kOutOfRange: return "out_of_range";
+    case Status::kOk:
+      return "ok";
+    case Status::kWrongDlc:
+      return "wrong_dlc";
+    case Status::kUnknownId:
+      return "unknown_id";
+    case Status::kOutOfRange:
+      return "out_of_range";
   }
   return "invalid_status";
 }
 
 Status ErrorCounters::Count(Status status) {
   switch (status) {
-    case Status::kOk: ++ok; break;
-    case Status::kWrongDlc: ++wrong_dlc; break;
-    case Status::kUnknownId: ++unknown_id; break;
-    case Status::kOutOfRange: ++out_of_range; break;
+    case Status::kOk:
+      ++ok;
+      break;
+    case Status::kWrongDlc:
+      ++wrong_dlc;
+      break;
+    case Status::kUnknownId:
+      ++unknown_id;
+      break;
+    case Status::kOutOfRange:
+      ++out_of_range;
+      break;
   }
   return status;
 }
 
-Frame EncodeImuGyro(const ImuVector& v) { return EncodeImu(kImuGyroId, v); }
-Frame EncodeImuAccel(const ImuVector& v) { return EncodeImu(kImuAccelId, v); }
-Status DecodeImuGyro(const Frame& f, ImuVector* out) { return DecodeImu(kImuGyroId, f, out); }
-Status DecodeImuAccel(const Frame& f, ImuVector* out) { return DecodeImu(kImuAccelId, f, out); }
+Frame EncodeImuGyro(const ImuVector& v) {
+  return EncodeImu(kImuGyroId, v);
+}
+Frame EncodeImuAccel(const ImuVector& v) {
+  return EncodeImu(kImuAccelId, v);
+}
+Status DecodeImuGyro(const Frame& f, ImuVector* out) {
+  return DecodeImu(kImuGyroId, f, out);
+}
+Status DecodeImuAccel(const Frame& f, ImuVector* out) {
+  return DecodeImu(kImuAccelId, f, out);
+}
 
 Frame Encode(const TelemetryStatus& m) {
   Frame f = Make(kTelemetryStatusId, 8);
@@ -76,8 +110,12 @@ Frame Encode(const TelemetryStatus& m) {
 
 Status Decode(const Frame& f, TelemetryStatus* out) {
   const Status s = Check(f, kTelemetryStatusId, 8);
-  if (s != Status::kOk) return s;
-  if (f.data[2] >= kPhaseCount || (f.data[3] & ~kFaultKnownMask) != 0) return Status::kOutOfRange;
+  if (s != Status::kOk) {
+    return s;
+  }
+  if (f.data[2] >= kPhaseCount || (f.data[3] & ~kFaultKnownMask) != 0) {
+    return Status::kOutOfRange;
+  }
   if (out != nullptr) {
     out->seq = GetU16Le(&f.data[0]);
     out->phase = static_cast<Phase>(f.data[2]);
@@ -99,7 +137,9 @@ Frame Encode(const TelemetryAttitude& m) {
 
 Status Decode(const Frame& f, TelemetryAttitude* out) {
   const Status s = Check(f, kTelemetryAttitudeId, 8);
-  if (s != Status::kOk) return s;
+  if (s != Status::kOk) {
+    return s;
+  }
   const uint16_t tilt = GetU16Le(&f.data[4]);
   const uint8_t action = f.data[6];
   if (tilt > kTiltMaxBam16 || (action >= kActionCount && action != kNoAction)) {
@@ -117,7 +157,7 @@ Status Decode(const Frame& f, TelemetryAttitude* out) {
 
 Frame Encode(const TelemetryServo& m) {
   Frame f = Make(kTelemetryServoId, 8);
-  for (int i = 0; i < 2; ++i) {
+  for (size_t i = 0; i < 2; ++i) {
     PutI16Le(&f.data[2 * i], m.target_bam16[i]);
     PutI16Le(&f.data[4 + 2 * i], m.command_mrad_s[i]);
   }
@@ -126,9 +166,11 @@ Frame Encode(const TelemetryServo& m) {
 
 Status Decode(const Frame& f, TelemetryServo* out) {
   const Status s = Check(f, kTelemetryServoId, 8);
-  if (s != Status::kOk) return s;
+  if (s != Status::kOk) {
+    return s;
+  }
   if (out != nullptr) {
-    for (int i = 0; i < 2; ++i) {
+    for (size_t i = 0; i < 2; ++i) {
       out->target_bam16[i] = GetI16Le(&f.data[2 * i]);
       out->command_mrad_s[i] = GetI16Le(&f.data[4 + 2 * i]);
     }
@@ -147,7 +189,9 @@ Frame Encode(const TelemetryBus& m) {
 
 Status Decode(const Frame& f, TelemetryBus* out) {
   const Status s = Check(f, kTelemetryBusId, 8);
-  if (s != Status::kOk) return s;
+  if (s != Status::kOk) {
+    return s;
+  }
   if (out != nullptr) {
     out->tx_frames = GetU16Le(&f.data[0]);
     out->rx_frames = GetU16Le(&f.data[2]);
@@ -166,7 +210,9 @@ Frame Encode(const LockstepSync& m) {
 
 Status Decode(const Frame& f, LockstepSync* out) {
   const Status s = Check(f, kLockstepSyncId, 5);
-  if (s != Status::kOk) return s;
+  if (s != Status::kOk) {
+    return s;
+  }
   if (out != nullptr) {
     out->step = GetU32Le(&f.data[0]);
     out->data_frames = f.data[4];
@@ -184,8 +230,12 @@ Frame Encode(const LockstepDone& m) {
 
 Status Decode(const Frame& f, LockstepDone* out) {
   const Status s = Check(f, kLockstepDoneId, 6);
-  if (s != Status::kOk) return s;
-  if (f.data[5] >= kPhaseCount) return Status::kOutOfRange;
+  if (s != Status::kOk) {
+    return s;
+  }
+  if (f.data[5] >= kPhaseCount) {
+    return Status::kOutOfRange;
+  }
   if (out != nullptr) {
     out->step = GetU32Le(&f.data[0]);
     out->data_frames = f.data[4];
@@ -206,7 +256,9 @@ Frame Encode(const LockstepControl& m) {
 
 Status Decode(const Frame& f, LockstepControl* out) {
   const Status s = Check(f, kLockstepControlId, 8);
-  if (s != Status::kOk) return s;
+  if (s != Status::kOk) {
+    return s;
+  }
   const uint8_t op = f.data[0];
   if (op < static_cast<uint8_t>(LockstepOp::kHello) ||
       op > static_cast<uint8_t>(LockstepOp::kAbort) || f.data[1] != kLockstepVersion ||

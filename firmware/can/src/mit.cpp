@@ -11,11 +11,15 @@ constexpr unsigned kTorqueBits = 12;
 constexpr uint8_t kCommandDlc = 8;
 constexpr uint8_t kReplyDlc = 6;
 
-uint8_t Byte(uint32_t v) { return static_cast<uint8_t>(v & 0xFFU); }
+uint8_t Byte(uint32_t v) {
+  return static_cast<uint8_t>(v & 0xFFU);
+}
 
 bool IsSpecialPrefix(const Frame& f) {
   for (int i = 0; i < 7; ++i) {
-    if (f.data[i] != 0xFF) return false;
+    if (f.data[i] != 0xFF) {
+      return false;
+    }
   }
   return true;
 }
@@ -23,9 +27,8 @@ bool IsSpecialPrefix(const Frame& f) {
 }  // namespace
 
 bool IsValid(const MotorConfig& c) {
-  return c.node_id != kMitMasterId && IsValid(c.position_urad) &&
-         IsValid(c.velocity_urad_s) && IsValid(c.kp_unm_per_rad) &&
-         IsValid(c.kd_unm_s_per_rad) && IsValid(c.torque_unm);
+  return c.node_id != kMitMasterId && IsValid(c.position_urad) && IsValid(c.velocity_urad_s) &&
+         IsValid(c.kp_unm_per_rad) && IsValid(c.kd_unm_s_per_rad) && IsValid(c.torque_unm);
 }
 
 MotorConfig DefaultServoConfig(uint8_t node_id) {
@@ -63,12 +66,22 @@ Frame EncodeMitSpecial(const MotorConfig& c, MitSpecial special) {
   Frame f;
   f.id = c.node_id;
   f.dlc = kCommandDlc;
-  for (int i = 0; i < 7; ++i) f.data[i] = 0xFF;
+  for (int i = 0; i < 7; ++i) {
+    f.data[i] = 0xFF;
+  }
   switch (special) {
-    case MitSpecial::kEnterMotorMode: f.data[7] = 0xFC; break;
-    case MitSpecial::kExitMotorMode: f.data[7] = 0xFD; break;
-    case MitSpecial::kSetZero: f.data[7] = 0xFE; break;
-    case MitSpecial::kNone: f.data[7] = 0xFD; break;  // no "none" frame exists: exit is safest
+    case MitSpecial::kEnterMotorMode:
+      f.data[7] = 0xFC;
+      break;
+    case MitSpecial::kExitMotorMode:
+      f.data[7] = 0xFD;
+      break;
+    case MitSpecial::kSetZero:
+      f.data[7] = 0xFE;
+      break;
+    case MitSpecial::kNone:
+      f.data[7] = 0xFD;
+      break;  // no "none" frame exists: exit is safest
   }
   return f;
 }
@@ -91,16 +104,30 @@ Frame EncodeMitReply(const MotorConfig& c, const MitReply& r, bool* saturated) {
 
 Status DecodeMitCommand(const MotorConfig& c, const Frame& f, MitCommand* cmd,
                         MitSpecial* special) {
-  if (f.id != c.node_id) return Status::kUnknownId;
-  if (f.dlc != kCommandDlc) return Status::kWrongDlc;
+  if (f.id != c.node_id) {
+    return Status::kUnknownId;
+  }
+  if (f.dlc != kCommandDlc) {
+    return Status::kWrongDlc;
+  }
   MitSpecial s = MitSpecial::kNone;
   if (IsSpecialPrefix(f)) {
-    if (f.data[7] == 0xFC) s = MitSpecial::kEnterMotorMode;
-    if (f.data[7] == 0xFD) s = MitSpecial::kExitMotorMode;
-    if (f.data[7] == 0xFE) s = MitSpecial::kSetZero;
+    if (f.data[7] == 0xFC) {
+      s = MitSpecial::kEnterMotorMode;
+    }
+    if (f.data[7] == 0xFD) {
+      s = MitSpecial::kExitMotorMode;
+    }
+    if (f.data[7] == 0xFE) {
+      s = MitSpecial::kSetZero;
+    }
   }
-  if (special != nullptr) *special = s;
-  if (s != MitSpecial::kNone || cmd == nullptr) return Status::kOk;
+  if (special != nullptr) {
+    *special = s;
+  }
+  if (s != MitSpecial::kNone || cmd == nullptr) {
+    return Status::kOk;
+  }
   const uint32_t p = (uint32_t{f.data[0]} << 8) | f.data[1];
   const uint32_t v = (uint32_t{f.data[2]} << 4) | (uint32_t{f.data[3]} >> 4);
   const uint32_t kp = ((uint32_t{f.data[3]} & 0xFU) << 8) | f.data[4];
@@ -116,13 +143,23 @@ Status DecodeMitCommand(const MotorConfig& c, const Frame& f, MitCommand* cmd,
 
 Status DecodeMitReply(const MotorConfig* motors, uint32_t count, const Frame& f, MitReply* r,
                       uint32_t* motor_index) {
-  if (f.id != kMitMasterId) return Status::kUnknownId;
-  if (f.dlc != kReplyDlc) return Status::kWrongDlc;
+  if (f.id != kMitMasterId) {
+    return Status::kUnknownId;
+  }
+  if (f.dlc != kReplyDlc) {
+    return Status::kWrongDlc;
+  }
   for (uint32_t i = 0; motors != nullptr && i < count; ++i) {
     const MotorConfig& c = motors[i];
-    if (c.node_id != f.data[0]) continue;
-    if (motor_index != nullptr) *motor_index = i;
-    if (r == nullptr) return Status::kOk;
+    if (c.node_id != f.data[0]) {
+      continue;
+    }
+    if (motor_index != nullptr) {
+      *motor_index = i;
+    }
+    if (r == nullptr) {
+      return Status::kOk;
+    }
     r->node_id = f.data[0];
     const uint32_t p = (uint32_t{f.data[1]} << 8) | f.data[2];
     const uint32_t v = (uint32_t{f.data[3]} << 4) | (uint32_t{f.data[4]} >> 4);

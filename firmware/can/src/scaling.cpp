@@ -13,10 +13,14 @@ int64_t FullScale(unsigned bits) {
 }  // namespace
 
 uint32_t Quantize(int32_t x, Range r, unsigned bits, bool* saturated) {
-  if (!IsValid(r)) return 0;
+  if (!IsValid(r)) {
+    return 0;
+  }
   int64_t v = x;
   if (v < r.min || v > r.max) {
-    if (saturated != nullptr) *saturated = true;
+    if (saturated != nullptr) {
+      *saturated = true;
+    }
     v = v < r.min ? r.min : r.max;
   }
   // span < 2^32 and full scale < 2^16, so the product stays below 2^48: no int64 overflow.
@@ -26,7 +30,9 @@ uint32_t Quantize(int32_t x, Range r, unsigned bits, bool* saturated) {
 }
 
 int32_t Dequantize(uint32_t raw, Range r, unsigned bits) {
-  if (!IsValid(r)) return r.min;
+  if (!IsValid(r)) {
+    return r.min;
+  }
   const int64_t full = FullScale(bits);
   const int64_t q = raw > static_cast<uint64_t>(full) ? full : static_cast<int64_t>(raw);
   const int64_t span = int64_t{r.max} - r.min;

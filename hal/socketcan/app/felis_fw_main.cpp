@@ -41,8 +41,8 @@ std::vector<uint8_t> ZeroTable() {
       spec.levels_ba[s][l] = fw::robot::kActionLevelsBa[l];
     }
   }
-  const size_t n = fw::NumStates(spec.space) * static_cast<size_t>(fw::robot::kNumActionLevels *
-                                                                    fw::robot::kNumActionLevels);
+  const size_t n = fw::NumStates(spec.space) *
+                   static_cast<size_t>(fw::robot::kNumActionLevels * fw::robot::kNumActionLevels);
   std::vector<int16_t> values(n, 0);
   std::vector<uint8_t> bytes(fw::QTableBytes(spec));
   bytes.resize(fw::WriteQTable(spec, values.data(), values.size(), bytes.data(), bytes.size()));
@@ -68,17 +68,29 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
-    if (a == "--can" && has_value) cfg.iface = argv[++i];
-    else if (a == "--table" && has_value) table_path = argv[++i];
-    else if (a == "--zero-table") zero_table = true;
-    else if (a == "--lockstep") cfg.lockstep = true;
-    else if (a == "--log" && has_value) cfg.log_path = argv[++i];
-    else if (a == "--commands" && has_value) cfg.commands_csv_path = argv[++i];
-    else if (a == "--ticks" && has_value) ticks = std::strtol(argv[++i], nullptr, 10);
-    else if (a == "--run-id" && has_value) run_id = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
-    else return Usage();
+    if (a == "--can" && has_value) {
+      cfg.iface = argv[++i];
+    } else if (a == "--table" && has_value) {
+      table_path = argv[++i];
+    } else if (a == "--zero-table") {
+      zero_table = true;
+    } else if (a == "--lockstep") {
+      cfg.lockstep = true;
+    } else if (a == "--log" && has_value) {
+      cfg.log_path = argv[++i];
+    } else if (a == "--commands" && has_value) {
+      cfg.commands_csv_path = argv[++i];
+    } else if (a == "--ticks" && has_value) {
+      ticks = std::strtol(argv[++i], nullptr, 10);
+    } else if (a == "--run-id" && has_value) {
+      run_id = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
+    } else {
+      return Usage();
+    }
   }
-  if (cfg.iface.empty() || (table_path.empty() == !zero_table)) return Usage();
+  if (cfg.iface.empty() || (table_path.empty() == !zero_table)) {
+    return Usage();
+  }
   std::vector<uint8_t> table;
   if (zero_table) {
     table = ZeroTable();
@@ -111,7 +123,9 @@ int main(int argc, char** argv) {
         ++hellos;
         continue;
       }
-      if (t == sc::TickStart::kEnd) break;
+      if (t == sc::TickStart::kEnd) {
+        break;
+      }
       if (t != sc::TickStart::kReady) {
         std::fprintf(stderr, "felis-fw: lockstep %s at step %u\n",
                      t == sc::TickStart::kTimeout ? "timeout" : "bus down", board.step());
@@ -138,12 +152,13 @@ int main(int argc, char** argv) {
     }
   }
   const sc::BoardStats& st = board.stats();
-  std::printf("felis-fw: %ld ticks, phase %d at the end, release tick %u, impact tick %u, "
-              "%llu servo commands, %llu safe, %llu IMU samples, faults 0x%02X, decode errors %u\n",
-              n, static_cast<int>(last_phase), controller.release_tick(), controller.impact_tick(),
-              static_cast<unsigned long long>(st.servo_commands),
-              static_cast<unsigned long long>(st.safe_commands),
-              static_cast<unsigned long long>(st.imu_samples), board.fault_flags(),
-              board.decoder().counters().Errors());
+  std::printf(
+      "felis-fw: %ld ticks, phase %d at the end, release tick %u, impact tick %u, "
+      "%llu servo commands, %llu safe, %llu IMU samples, faults 0x%02X, decode errors %u\n",
+      n, static_cast<int>(last_phase), controller.release_tick(), controller.impact_tick(),
+      static_cast<unsigned long long>(st.servo_commands),
+      static_cast<unsigned long long>(st.safe_commands),
+      static_cast<unsigned long long>(st.imu_samples), board.fault_flags(),
+      board.decoder().counters().Errors());
   return rc;
 }

@@ -12,7 +12,9 @@ namespace {
 constexpr uint8_t kWatchdogFaults =
     can::kFaultImuStale | can::kFaultServo1Stale | can::kFaultServo2Stale | can::kFaultBusDown;
 
-int16_t Top16(fw::BinaryAngle a) { return static_cast<int16_t>(a.Signed() >> 16); }
+int16_t Top16(fw::BinaryAngle a) {
+  return static_cast<int16_t>(a.Signed() >> 16);
+}
 
 int16_t MilliSat(fw::Q16 v) {
   const int64_t m = (int64_t{v.raw()} * 1000) >> 16;
@@ -22,16 +24,22 @@ int16_t MilliSat(fw::Q16 v) {
 }  // namespace
 
 SocketCanBoard::~SocketCanBoard() {
-  if (commands_csv_ != nullptr) std::fclose(commands_csv_);
+  if (commands_csv_ != nullptr) {
+    std::fclose(commands_csv_);
+  }
 }
 
 bool SocketCanBoard::Open(const BoardConfig& config) {
   config_ = config;
   decoder_ = can::Decoder(config_.motors, fw::kNumServos);
   imu_wd_ = Watchdog(config_.imu_timeout_ns);
-  for (int i = 0; i < fw::kNumServos; ++i) servo_wd_[i] = Watchdog(config_.servo_timeout_ns);
-  const std::vector<Filter> filters = {{can::kMitMasterId}, {can::kImuGyroId},
-                                       {can::kImuAccelId}, {can::kLockstepSyncId},
+  for (int i = 0; i < fw::kNumServos; ++i) {
+    servo_wd_[i] = Watchdog(config_.servo_timeout_ns);
+  }
+  const std::vector<Filter> filters = {{can::kMitMasterId},
+                                       {can::kImuGyroId},
+                                       {can::kImuAccelId},
+                                       {can::kLockstepSyncId},
                                        {can::kLockstepControlId}};
   if (!socket_.Open(config_.iface, filters)) {
     error_ = socket_.error();
@@ -54,20 +62,28 @@ bool SocketCanBoard::Open(const BoardConfig& config) {
 }
 
 uint32_t SocketCanBoard::NowUsImpl() {
-  if (config_.lockstep) return step_ * 1000U;  // plant time: one step = one 1 ms IMU period
+  if (config_.lockstep) {
+    return step_ * 1000U;  // plant time: one step = one 1 ms IMU period
+  }
   return static_cast<uint32_t>((MonotonicNs() - epoch_ns_) / 1000);
 }
 
 bool SocketCanBoard::Transmit(const can::Frame& f) {
-  if (socket_.Send(f) != SendResult::kOk) return false;
+  if (socket_.Send(f) != SendResult::kOk) {
+    return false;
+  }
   log_.Log(RealtimeNs(), f);
-  if (frames_this_tick_ < 255) ++frames_this_tick_;
+  if (frames_this_tick_ < 255) {
+    ++frames_this_tick_;
+  }
   return true;
 }
 
 void SocketCanBoard::SendMit(int index, const fw::ServoCommand& cmd, bool safe) {
   const can::MitCommand m = ToMitCommand(cmd, config_.kd_velocity_unm_s_per_rad);
-  if (!Transmit(can::EncodeMitCommand(config_.motors[index], m, nullptr))) return;
+  if (!Transmit(can::EncodeMitCommand(config_.motors[index], m, nullptr))) {
+    return;
+  }
   if (safe) {
     ++stats_.safe_commands;
   } else {
@@ -82,7 +98,9 @@ void SocketCanBoard::SendMit(int index, const fw::ServoCommand& cmd, bool safe) 
 void SocketCanBoard::Handle(const can::Frame& f, int64_t ts_ns) {
   log_.Log(ts_ns, f);
   can::Message m;
-  if (decoder_.Decode(f, &m) != can::Status::kOk) return;
+  if (decoder_.Decode(f, &m) != can::Status::kOk) {
+    return;
+  }
   const int64_t now = int64_t{NowUsImpl()} * 1000;
   switch (m.kind) {
     case can::Kind::kMitReply: {
@@ -98,7 +116,9 @@ void SocketCanBoard::Handle(const can::Frame& f, int64_t ts_ns) {
       gyro_seen_ = true;
       break;
     case can::Kind::kImuAccel:
-      if (!gyro_seen_ || gyro_.seq != m.imu.seq) break;  // unpaired half: wait for the next
+      if (!gyro_seen_ || gyro_.seq != m.imu.seq) {
+        break;  // unpaired half: wait for the next
+      }
       if (stats_.imu_samples > 0) {
         stats_.imu_seq_gaps += static_cast<uint16_t>(m.imu.seq - imu_seq_last_ - 1);
       }
@@ -114,7 +134,9 @@ void SocketCanBoard::Handle(const can::Frame& f, int64_t ts_ns) {
       ++stats_.imu_samples;
       break;
     case can::Kind::kLockstepSync:
-      if (m.sync.data_frames > data_frames_since_sync_) ++stats_.lockstep_missing;
+      if (m.sync.data_frames > data_frames_since_sync_) {
+        ++stats_.lockstep_missing;
+      }
       data_frames_since_sync_ = 0;
       step_ = m.sync.step;
       sync_seen_ = true;
@@ -124,7 +146,8 @@ void SocketCanBoard::Handle(const can::Frame& f, int64_t ts_ns) {
         end_seen_ = true;
       }
       return;
-    default: break;
+    default:
+      break;
   }
   ++data_frames_since_sync_;
 }
@@ -143,7 +166,9 @@ void SocketCanBoard::Drain(int timeout_ms) {
     } else {
       return;
     }
-    if (config_.lockstep && (sync_seen_ || end_seen_)) return;
+    if (config_.lockstep && (sync_seen_ || end_seen_)) {
+      return;
+    }
   }
 }
 
@@ -159,22 +184,34 @@ TickStart SocketCanBoard::BeginTick(int timeout_ms) {
   const int64_t deadline = MonotonicNs() + int64_t{timeout_ms} * 1'000'000;
   while (!sync_seen_ && !end_seen_) {
     const int64_t left_ms = (deadline - MonotonicNs()) / 1'000'000;
-    if (left_ms < 0) break;
+    if (left_ms < 0) {
+      break;
+    }
     Drain(static_cast<int>(left_ms));
-    if (socket_.is_down()) return TickStart::kDown;
+    if (socket_.is_down()) {
+      return TickStart::kDown;
+    }
   }
-  if (end_seen_) return TickStart::kEnd;
-  if (!sync_seen_) return TickStart::kTimeout;
+  if (end_seen_) {
+    return TickStart::kEnd;
+  }
+  if (!sync_seen_) {
+    return TickStart::kTimeout;
+  }
   RunWatchdogs();
   return TickStart::kReady;
 }
 
 void SocketCanBoard::EndTick() {
-  if (!config_.lockstep) return;
+  if (!config_.lockstep) {
+    return;
+  }
   const uint8_t sent = frames_this_tick_;
   Transmit(can::Encode(can::LockstepDone{step_, sent, phase_}));
   log_.Flush();
-  if (commands_csv_ != nullptr) std::fflush(commands_csv_);
+  if (commands_csv_ != nullptr) {
+    std::fflush(commands_csv_);
+  }
 }
 
 void SocketCanBoard::SendHello(uint32_t run_id) {
@@ -189,17 +226,30 @@ void SocketCanBoard::RunWatchdogs() {
   const int64_t now = int64_t{NowUsImpl()} * 1000;
   if (stats_.ticks == 1) {  // arm at the first tick, so start-up time is not a fault
     imu_wd_.Start(now);
-    for (Watchdog& w : servo_wd_) w.Start(now);
+    for (Watchdog& w : servo_wd_) {
+      w.Start(now);
+    }
   }
   uint8_t f = 0;
-  if (imu_wd_.Expired(now)) f |= can::kFaultImuStale;
-  if (servo_wd_[0].Expired(now)) f |= can::kFaultServo1Stale;
-  if (servo_wd_[1].Expired(now)) f |= can::kFaultServo2Stale;
-  if (socket_.is_down()) f |= can::kFaultBusDown;
-  if (decoder_.counters().Errors() > 0) f |= can::kFaultDecodeErrors;
+  if (imu_wd_.Expired(now)) {
+    f |= can::kFaultImuStale;
+  }
+  if (servo_wd_[0].Expired(now)) {
+    f |= can::kFaultServo1Stale;
+  }
+  if (servo_wd_[1].Expired(now)) {
+    f |= can::kFaultServo2Stale;
+  }
+  if (socket_.is_down()) {
+    f |= can::kFaultBusDown;
+  }
+  if (decoder_.counters().Errors() > 0) {
+    f |= can::kFaultDecodeErrors;
+  }
   const bool was_faulted = (fault_flags_ & kWatchdogFaults) != 0;
   fault_flags_ = f;
-  if ((f & kWatchdogFaults) != 0 && (!was_faulted || now - last_safe_ns_ >= config_.safe_resend_ns)) {
+  if ((f & kWatchdogFaults) != 0 &&
+      (!was_faulted || now - last_safe_ns_ >= config_.safe_resend_ns)) {
     last_safe_ns_ = now;
     SendSafe();
   }
@@ -214,33 +264,47 @@ void SocketCanBoard::SendSafe() {
 }
 
 bool SocketCanBoard::PollImuImpl(fw::ImuSample* out) {
-  if (!imu_fresh_) return false;
+  if (!imu_fresh_) {
+    return false;
+  }
   *out = imu_;
   imu_fresh_ = false;
   return true;
 }
 
 bool SocketCanBoard::PollServoImpl(int index, fw::ServoFeedback* out) {
-  if (index < 0 || index >= fw::kNumServos || !servo_fresh_[index]) return false;
+  if (index < 0 || index >= fw::kNumServos || !servo_fresh_[index]) {
+    return false;
+  }
   *out = servo_[index];
   servo_fresh_[index] = false;
   return true;
 }
 
 void SocketCanBoard::SendServoImpl(int index, const fw::ServoCommand& cmd) {
-  if (index < 0 || index >= fw::kNumServos) return;
+  if (index < 0 || index >= fw::kNumServos) {
+    return;
+  }
   last_cmd_[index] = cmd;
   // While a backend watchdog holds the servos safe, the controller's command is not sent.
-  if ((fault_flags_ & kWatchdogFaults) != 0) return;
+  if ((fault_flags_ & kWatchdogFaults) != 0) {
+    return;
+  }
   SendMit(index, cmd, false);
 }
 
 void SocketCanBoard::PublishImpl(const fw::Telemetry& t) {
   phase_ = static_cast<can::Phase>(static_cast<uint8_t>(t.phase) & 3U);
-  if (config_.telemetry_every_ticks == 0 || t.tick % config_.telemetry_every_ticks != 0) return;
+  if (config_.telemetry_every_ticks == 0 || t.tick % config_.telemetry_every_ticks != 0) {
+    return;
+  }
   uint8_t flags = fault_flags_;
-  if (t.flags & fw::flags::kImuStale) flags |= can::kFaultImuStale;
-  if (t.flags & fw::flags::kServoStale) flags |= can::kFaultServo1Stale | can::kFaultServo2Stale;
+  if (t.flags & fw::flags::kImuStale) {
+    flags |= can::kFaultImuStale;
+  }
+  if (t.flags & fw::flags::kServoStale) {
+    flags |= can::kFaultServo1Stale | can::kFaultServo2Stale;
+  }
   if (t.flags & fw::flags::kFaultMask & ~(fw::flags::kImuStale | fw::flags::kServoStale)) {
     flags |= can::kFaultController;
   }

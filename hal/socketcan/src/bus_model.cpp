@@ -10,15 +10,19 @@ namespace {
 
 int32_t Micro(double v) {
   const double m = std::nearbyint(v * 1e6);
-  if (!(m > -2147483648.0)) return INT32_MIN;  // also NaN: the servo reports the range end
-  if (m > 2147483647.0) return INT32_MAX;
+  if (!(m > -2147483648.0)) {
+    return INT32_MIN;  // also NaN: the servo reports the range end
+  }
+  if (m > 2147483647.0) {
+    return INT32_MAX;
+  }
   return static_cast<int32_t>(m);
 }
 
 }  // namespace
 
-can::MitReply ReplyFromPlant(const can::MotorConfig& motor, double angle_rad,
-                             double velocity_rad_s, double torque_n_m) {
+can::MitReply ReplyFromPlant(const can::MotorConfig& motor, double angle_rad, double velocity_rad_s,
+                             double torque_n_m) {
   return can::MitReply{motor.node_id, Micro(angle_rad), Micro(velocity_rad_s), Micro(torque_n_m)};
 }
 

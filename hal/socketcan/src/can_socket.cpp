@@ -26,17 +26,27 @@ int64_t ClockNs(clockid_t id) {
   return int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
 }
 
-bool IsDownErrno(int err) { return err == ENETDOWN || err == ENODEV || err == ENXIO; }
+bool IsDownErrno(int err) {
+  return err == ENETDOWN || err == ENODEV || err == ENXIO;
+}
 
 }  // namespace
 
-int64_t MonotonicNs() { return ClockNs(CLOCK_MONOTONIC); }
-int64_t RealtimeNs() { return ClockNs(CLOCK_REALTIME); }
+int64_t MonotonicNs() {
+  return ClockNs(CLOCK_MONOTONIC);
+}
+int64_t RealtimeNs() {
+  return ClockNs(CLOCK_REALTIME);
+}
 
-CanSocket::~CanSocket() { Close(); }
+CanSocket::~CanSocket() {
+  Close();
+}
 
 void CanSocket::Close() {
-  if (fd_ >= 0) close(fd_);
+  if (fd_ >= 0) {
+    close(fd_);
+  }
   fd_ = -1;
 }
 
@@ -53,7 +63,9 @@ bool CanSocket::Open(const std::string& iface, const std::vector<Filter>& filter
   filters_ = filters;
   down_ = false;
   const bool ok = OpenSocket();
-  if (!ok && fd_ < 0) down_ = true;
+  if (!ok && fd_ < 0) {
+    down_ = true;
+  }
   return ok;
 }
 
@@ -74,7 +86,8 @@ bool CanSocket::OpenSocket() {
   std::vector<can_filter> kf;
   for (const Filter& f : filters_) {
     // CAN_EFF_FLAG in the mask: extended frames never match a standard-ID filter.
-    kf.push_back(can_filter{f.id & CAN_SFF_MASK, (f.mask & CAN_SFF_MASK) | CAN_EFF_FLAG | CAN_RTR_FLAG});
+    kf.push_back(
+        can_filter{f.id & CAN_SFF_MASK, (f.mask & CAN_SFF_MASK) | CAN_EFF_FLAG | CAN_RTR_FLAG});
   }
   if (!kf.empty()) {
     setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, kf.data(),
@@ -102,7 +115,9 @@ bool CanSocket::OpenSocket() {
 }
 
 void CanSocket::MarkDown(int err) {
-  if (!down_) ++stats_.down_events;
+  if (!down_) {
+    ++stats_.down_events;
+  }
   down_ = true;
   error_ = iface_ + ": " + std::strerror(err);
   last_recover_ns_ = MonotonicNs();
@@ -113,7 +128,9 @@ bool CanSocket::Recover() {
   if (fd_ >= 0) {
     ifreq ifr{};
     std::strncpy(ifr.ifr_name, iface_.c_str(), IFNAMSIZ - 1);
-    if (ioctl(fd_, SIOCGIFFLAGS, &ifr) < 0 || (ifr.ifr_flags & IFF_UP) == 0) return false;
+    if (ioctl(fd_, SIOCGIFFLAGS, &ifr) < 0 || (ifr.ifr_flags & IFF_UP) == 0) {
+      return false;
+    }
   }
   // Interface up (or unknown): re-open so a deleted and re-created interface is re-bound
   // and the pending socket error (ENETDOWN) is cleared.
@@ -126,7 +143,9 @@ bool CanSocket::Recover() {
 }
 
 SendResult CanSocket::Send(const can::Frame& frame, int retry_budget_us) {
-  if (down_ && !Recover()) return SendResult::kDown;
+  if (down_ && !Recover()) {
+    return SendResult::kDown;
+  }
   can_frame cf{};
   cf.can_id = frame.id & CAN_SFF_MASK;
   cf.can_dlc = frame.dlc > can::kMaxDlc ? can::kMaxDlc : frame.dlc;
@@ -148,7 +167,9 @@ SendResult CanSocket::Send(const can::Frame& frame, int retry_budget_us) {
       ++stats_.tx_dropped;
       return SendResult::kDropped;
     }
-    if (err != EINTR) ++stats_.enobufs_retries;
+    if (err != EINTR) {
+      ++stats_.enobufs_retries;
+    }
     // ENOBUFS does not wake POLLOUT reliably on CAN (the queue is the device's), so sleep a
     // short, bounded slice instead of polling.
     pollfd p{fd_, POLLOUT, 0};
@@ -161,13 +182,17 @@ RecvResult CanSocket::Receive(can::Frame* frame, int64_t* timestamp_ns, int time
                               uint32_t* error_class) {
   if (down_) {
     if (MonotonicNs() - last_recover_ns_ < kRecoverIntervalNs || !Recover()) {
-      if (timeout_ms > 0) usleep(static_cast<useconds_t>(timeout_ms < 20 ? timeout_ms : 20) * 1000U);
+      if (timeout_ms > 0) {
+        usleep(static_cast<useconds_t>(timeout_ms < 20 ? timeout_ms : 20) * 1000U);
+      }
       return RecvResult::kDown;
     }
   }
   pollfd p{fd_, POLLIN, 0};
   const int pr = poll(&p, 1, timeout_ms);
-  if (pr <= 0) return RecvResult::kNone;
+  if (pr <= 0) {
+    return RecvResult::kNone;
+  }
   can_frame cf{};
   iovec iov{&cf, sizeof cf};
   alignas(cmsghdr) char ctrl[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(uint32_t))];
@@ -184,10 +209,14 @@ RecvResult CanSocket::Receive(can::Frame* frame, int64_t* timestamp_ns, int time
     }
     return RecvResult::kNone;
   }
-  if (n != static_cast<ssize_t>(sizeof cf)) return RecvResult::kNone;
+  if (n != static_cast<ssize_t>(sizeof cf)) {
+    return RecvResult::kNone;
+  }
   int64_t ts = 0;
   for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-    if (c->cmsg_level != SOL_SOCKET) continue;
+    if (c->cmsg_level != SOL_SOCKET) {
+      continue;
+    }
     if (c->cmsg_type == SO_TIMESTAMPNS) {
       timespec t{};
       std::memcpy(&t, CMSG_DATA(c), sizeof t);
@@ -198,14 +227,20 @@ RecvResult CanSocket::Receive(can::Frame* frame, int64_t* timestamp_ns, int time
       stats_.rx_overflows = drops;  // cumulative count kept by the kernel
     }
   }
-  if (timestamp_ns != nullptr) *timestamp_ns = ts != 0 ? ts : RealtimeNs();
+  if (timestamp_ns != nullptr) {
+    *timestamp_ns = ts != 0 ? ts : RealtimeNs();
+  }
   frame->id = cf.can_id & (cf.can_id & CAN_EFF_FLAG ? CAN_EFF_MASK : CAN_SFF_MASK);
   frame->dlc = cf.can_dlc > can::kMaxDlc ? can::kMaxDlc : cf.can_dlc;
   std::memcpy(frame->data, cf.data, sizeof cf.data);
   if (cf.can_id & CAN_ERR_FLAG) {
     ++stats_.rx_error_frames;
-    if (error_class != nullptr) *error_class = cf.can_id & CAN_ERR_MASK;
-    if (cf.can_id & CAN_ERR_BUSOFF) MarkDown(ENETDOWN);
+    if (error_class != nullptr) {
+      *error_class = cf.can_id & CAN_ERR_MASK;
+    }
+    if (cf.can_id & CAN_ERR_BUSOFF) {
+      MarkDown(ENETDOWN);
+    }
     return RecvResult::kErrorFrame;
   }
   ++stats_.rx_frames;

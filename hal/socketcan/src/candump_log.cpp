@@ -21,11 +21,15 @@ size_t FormatCandumpLine(int64_t timestamp_ns, const char* iface, const can::Fra
     n = std::snprintf(buf, size, "(%" PRId64 ".%06" PRId64 ") %s %03" PRIX32 "#", sec, frac_us,
                       iface, frame.id);
   }
-  if (n < 0 || static_cast<size_t>(n) >= size) return 0;
+  if (n < 0 || static_cast<size_t>(n) >= size) {
+    return 0;
+  }
   size_t len = static_cast<size_t>(n);
   const uint8_t dlc = frame.dlc > can::kMaxDlc ? can::kMaxDlc : frame.dlc;
-  static const char kHex[] = "0123456789ABCDEF";
-  if (len + 2U * dlc + 2U > size) return 0;
+  constexpr char kHex[] = "0123456789ABCDEF";
+  if (len + size_t{2} * dlc + 2 > size) {
+    return 0;
+  }
   for (uint8_t i = 0; i < dlc; ++i) {
     buf[len++] = kHex[frame.data[i] >> 4];
     buf[len++] = kHex[frame.data[i] & 0xF];
@@ -35,7 +39,9 @@ size_t FormatCandumpLine(int64_t timestamp_ns, const char* iface, const can::Fra
   return len;
 }
 
-CandumpLogger::~CandumpLogger() { Close(); }
+CandumpLogger::~CandumpLogger() {
+  Close();
+}
 
 bool CandumpLogger::Open(const std::string& path, const std::string& iface) {
   Close();
@@ -46,19 +52,27 @@ bool CandumpLogger::Open(const std::string& path, const std::string& iface) {
 }
 
 void CandumpLogger::Log(int64_t timestamp_ns, const can::Frame& frame, bool error_frame) {
-  if (file_ == nullptr) return;
+  if (file_ == nullptr) {
+    return;
+  }
   char line[96];
-  const size_t n = FormatCandumpLine(timestamp_ns, iface_.c_str(), frame, error_frame, line,
-                                     sizeof line);
-  if (n > 0 && std::fwrite(line, 1, n, file_) == n) ++lines_;
+  const size_t n =
+      FormatCandumpLine(timestamp_ns, iface_.c_str(), frame, error_frame, line, sizeof line);
+  if (n > 0 && std::fwrite(line, 1, n, file_) == n) {
+    ++lines_;
+  }
 }
 
 void CandumpLogger::Flush() {
-  if (file_ != nullptr) std::fflush(file_);
+  if (file_ != nullptr) {
+    std::fflush(file_);
+  }
 }
 
 void CandumpLogger::Close() {
-  if (file_ != nullptr) std::fclose(file_);
+  if (file_ != nullptr) {
+    std::fclose(file_);
+  }
   file_ = nullptr;
 }
 

@@ -31,7 +31,9 @@ fw::BinaryAngle UradToAngle(int32_t urad) {
   return fw::BinaryAngle::FromRaw(static_cast<uint32_t>(bam));  // modulo 2^32: wraps
 }
 
-int32_t Q16ToMicro(fw::Q16 v) { return Sat32(RoundShift(int64_t{v.raw()} * 1000000, 16)); }
+int32_t Q16ToMicro(fw::Q16 v) {
+  return Sat32(RoundShift(int64_t{v.raw()} * 1000000, 16));
+}
 
 fw::Q16 MicroToQ16(int32_t micro) {
   const int64_t num = int64_t{micro} * 65536;

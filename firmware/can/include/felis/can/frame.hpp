@@ -60,9 +60,13 @@ inline void PutU16Le(uint8_t* p, uint16_t v) {
   p[0] = static_cast<uint8_t>(v & 0xFFU);
   p[1] = static_cast<uint8_t>(v >> 8);
 }
-inline void PutI16Le(uint8_t* p, int16_t v) { PutU16Le(p, static_cast<uint16_t>(v)); }
+inline void PutI16Le(uint8_t* p, int16_t v) {
+  PutU16Le(p, static_cast<uint16_t>(v));
+}
 inline void PutU32Le(uint8_t* p, uint32_t v) {
-  for (int i = 0; i < 4; ++i) p[i] = static_cast<uint8_t>((v >> (8 * i)) & 0xFFU);
+  for (int i = 0; i < 4; ++i) {
+    p[i] = static_cast<uint8_t>((v >> (8 * i)) & 0xFFU);
+  }
 }
 
 }  // namespace felis::can

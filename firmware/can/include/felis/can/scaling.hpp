@@ -21,7 +21,9 @@ struct Range {
   int32_t max = 0;
 };
 
-inline constexpr bool IsValid(Range r) { return r.min < r.max; }
+inline constexpr bool IsValid(Range r) {
+  return r.min < r.max;
+}
 
 // bits in [1, 16]. *saturated (if non-null) is set to true when x was outside [min, max]; it
 // is never cleared, so one flag can collect several fields.

@@ -8,7 +8,8 @@
 //
 //   SocketCanBoard board;  board.Open(config);
 //   felis::hal::Runner<SocketCanBoard> runner(board, controller);
-//   for (;;) { if (board.BeginTick(100) != TickStart::kReady) break; runner.Tick(); board.EndTick(); }
+//   for (;;) { if (board.BeginTick(100) != TickStart::kReady) break; runner.Tick();
+//   board.EndTick(); }
 #pragma once
 
 #include <cstdint>

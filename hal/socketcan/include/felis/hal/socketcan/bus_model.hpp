@@ -15,8 +15,8 @@
 namespace felis::hal::socketcan {
 
 // Plant servo state -> the MIT reply the servo sends (values rounded to micro units).
-can::MitReply ReplyFromPlant(const can::MotorConfig& motor, double angle_rad,
-                             double velocity_rad_s, double torque_n_m);
+can::MitReply ReplyFromPlant(const can::MotorConfig& motor, double angle_rad, double velocity_rad_s,
+                             double torque_n_m);
 
 // The ServoFeedback the firmware receives over the bus for that state, stamped stamp_us.
 fw::ServoFeedback FeedbackViaBus(const can::MotorConfig& motor, double angle_rad,
