@@ -4,10 +4,12 @@
 if(NOT TARGET felis_hal_socketcan)
   return()
 endif()
-add_executable(hil_socketcan_test hil_socketcan_test.cpp peer.cpp)
-target_include_directories(hil_socketcan_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hil_socketcan_test PRIVATE felis_hal_socketcan felis_warnings)
-add_dependencies(hil_socketcan_test felis-fw)  # found next to the test binary (or /aux in the VM)
+foreach(t hil_socketcan_test hil_lockstep_test)
+  add_executable(${t} ${t}.cpp peer.cpp)
+  target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${t} PRIVATE felis_hal_socketcan felis_warnings)
+endforeach()
+add_dependencies(hil_lockstep_test felis-fw)  # found next to the test binary (or /aux in the VM)
 
 add_executable(qemu_exit qemu_exit.c)
 target_link_libraries(qemu_exit PRIVATE felis_warnings)
@@ -16,7 +18,7 @@ set(hil_dir ${CMAKE_CURRENT_BINARY_DIR}/vcan)
 add_test(NAME hil_vcan
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan.sh --work ${hil_dir}
                  --qemu-exit $<TARGET_FILE:qemu_exit> --aux $<TARGET_FILE:felis-fw>
-                 -- $<TARGET_FILE:hil_socketcan_test>)
+                 -- $<TARGET_FILE:hil_socketcan_test> $<TARGET_FILE:hil_lockstep_test>)
 set_tests_properties(hil_vcan PROPERTIES LABELS hil TIMEOUT 240
                      ENVIRONMENT "FELIS_DBC=${PROJECT_SOURCE_DIR}/dbc/felis.dbc")
 

@@ -12,6 +12,9 @@
 # compared with the commands the test logged (check_logs.py).
 # Usage: run_vcan.sh --work DIR --qemu-exit BIN [--aux BIN]... -- TEST_BIN [TEST_BIN...]
 # Env: FELIS_DBC (default: ../../dbc/felis.dbc), FELIS_HIL_FORCE_VM=1, QEMU_TIMEOUT_S (120),
+#      QEMU_SMP (default 1: on a loaded host one vCPU is faster, because a frame to a process
+#      on the other, halted vCPU waits for the host to schedule that vCPU's thread: measured
+#      median round trip 144 us with 1 vCPU against 4-12 ms with 2, at load 7 on 2 cores),
 #      FELIS_HIL_KERNEL (a vmlinuz to boot instead of Debian's; the harness's own test uses a
 #      broken one to prove that a VM that cannot start fails the test)
 set -euo pipefail
@@ -146,7 +149,7 @@ T0=$(t)
 rm -f "$WORK/result.txt" "$WORK/console.log"
 set +e
 timeout "${QEMU_TIMEOUT_S:-120}" qemu-system-x86_64 \
-  -machine pc -accel tcg -cpu max -smp 2 -m 384M \
+  -machine pc -accel tcg -cpu max -smp "${QEMU_SMP:-1}" -m 384M \
   -kernel "$VMLINUZ" -initrd "$WORK/initrd.gz" \
   -append "console=ttyS0 panic=-1 quiet loglevel=3" \
   -display none -no-reboot -nodefaults \
