@@ -168,7 +168,9 @@ try {
   check(card.psi === expected.psi_deg && card.theta === expected.theta_deg && card.tilt === expected.tilt_deg &&
         card.onFeet === String(expected.on_feet), 'landing data equals felis drop --policy paper --json',
         `${JSON.stringify(card)} vs ${JSON.stringify(expected)}`);
-  check(card.text.includes(`psi ${expected.psi_deg.toFixed(2)}°`) && card.text.includes(`theta ${expected.theta_deg.toFixed(2)}°`),
+  // Two decimals; a value that rounds to zero reads 0.00, never -0.00.
+  const fmt2 = (v) => (Number(v.toFixed(2)) === 0 ? '0.00' : v.toFixed(2));
+  check(card.text.includes(`psi ${fmt2(expected.psi_deg)}°`) && card.text.includes(`theta ${fmt2(expected.theta_deg)}°`),
         'landing text shows those angles', card.text);
 
   await page.screenshot({ path: path.join(args.out, 'report-full.png'), fullPage: true });

@@ -191,23 +191,36 @@ int RunDemo(const CommonOptions& common, const DemoOptions& o) {
                   {"action_levels_deg", params.controller.action_levels_deg},
                   {"three_version", src.libs["three_version"]}};
   data["model"] = BuildModelJson(params);
+  std::vector<NamedPolicy> policies;
+  policies.push_back(TryLoad("paper", "paper", params));
+  policies.push_back(TryLoad("extended", "extended", params));
+  const std::string flown_path = sim::PolicyPath(o.policy);
+  const bool flown_is_default = flown_path == policies[0].path || flown_path == policies[1].path;
+  if (!flown_is_default) {
+    const size_t slash = o.policy.rfind('/');
+    policies.push_back(TryLoad(slash == std::string::npos ? o.policy : o.policy.substr(slash + 1),
+                               o.policy, params));
+  }
+  // The replay: the unlearned robot, the flown table, and the extended one beside them when it
+  // exists and is not the flown one (flights[1] is always the flown table: Fig. 7 plots it).
+  const sim::Policy* extended = policies[1].policy.get();
+  const bool fly_extended = extended && flown_path != policies[1].path;
   {
-    Progress progress("flights", 2);
+    const long count = fly_extended ? 3 : 2;
+    Progress progress("flights", count);
     data["flights"].push_back(RecordUnlearnedFlight(params, setup));
     progress.Update(1);
     data["flights"].push_back(
         RecordLearnedFlight(params, setup, flown, "learned: firmware flies " + o.policy));
     progress.Update(2);
+    if (fly_extended) {
+      data["flights"].push_back(
+          RecordLearnedFlight(params, setup, *extended, "extended: firmware flies extended"));
+      progress.Update(3);
+    }
     progress.Finish();
   }
 
-  std::vector<NamedPolicy> policies;
-  policies.push_back(TryLoad("paper", "paper", params));
-  policies.push_back(TryLoad("extended", "extended", params));
-  if (sim::PolicyPath(o.policy) != policies[0].path &&
-      sim::PolicyPath(o.policy) != policies[1].path) {
-    policies.push_back(TryLoad(o.policy, o.policy, params));
-  }
   for (const NamedPolicy& p : policies) {
     json unavailable = {{"name", p.name}, {"available", false}, {"reason", p.reason}};
     data["table"]["policies"].push_back(p.policy ? BuildGridJson(params, *p.policy, p.name, threads)

@@ -291,6 +291,11 @@ json BuildPolicyMapJson(const sim::Policy& policy, const std::string& name) {
       const uint32_t state = fw::StateIndex(t.space, f);
       const uint16_t a = fw::ArgmaxAction(t, state);
       out["action"].push_back(a);
+      // A row whose actions are all equal has no preference (never updated in training).
+      bool flat = true;
+      for (uint16_t b = 1; b < t.num_actions && flat; ++b)
+        flat = fw::QValue(t, state, b) == fw::QValue(t, state, 0);
+      out["flat"].push_back(flat ? 1 : 0);
       out["value"].push_back(Round(fw::QValue(t, state, a) * scale, 1e4));
     }
   }

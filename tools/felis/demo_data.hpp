@@ -51,7 +51,7 @@ nlohmann::json LoadBoundsJson(const std::string& path);
 nlohmann::json LoadLearningJson(const std::string& csv_path, const std::string& name);
 
 // The 32 x 32 map over psi x theta (bin centres over [-180, 180) deg) of the greedy action
-// and its value (Q raw * scale). Dimensions other than psi and theta (extended tables) are
+// and its value (Q raw * scale), and whether the row is flat (all actions equal: never learned). Dimensions other than psi and theta (extended tables) are
 // read at 0: joints neutral, body at rest.
 nlohmann::json BuildPolicyMapJson(const sim::Policy& policy, const std::string& name);
 

@@ -21,6 +21,8 @@ function valueRgb(u) {
   return [0, 1, 2].map((k) => Math.round(VALUE_STOPS[i][k] * (1 - f) + VALUE_STOPS[i + 1][k] * f));
 }
 
+// States whose actions all have the same value: the table has no preference there.
+const NO_PREFERENCE_RGB = [222, 226, 232];
 const rgbCss = (c) => `rgb(${c[0]},${c[1]},${c[2]})`;
 const MAP_PAD = { left: 46, top: 26, right: 10, bottom: 36 };
 
@@ -128,6 +130,15 @@ function drawActionLegend(canvas, map) {
   g.rotate(-Math.PI / 2);
   g.fillText('servo 1 target (deg)', 0, 0);
   g.restore();
+  const yFlat = y0 + L * cell + 30;
+  g.fillStyle = rgbCss(NO_PREFERENCE_RGB);
+  g.fillRect(x0, yFlat, cell - 1, cell - 1);
+  g.fillStyle = '#1d2330';
+  g.textAlign = 'left';
+  g.fillText('no preference', x0 + cell + 6, yFlat + 6);
+  g.fillText('(never learned)', x0 + cell + 6, yFlat + 19);
+  g.fillText('path: the flight above', 4, yFlat + 44);
+  g.fillText('o start, x landing', 4, yFlat + 58);
 }
 
 function renderPolicyMaps(data, container, tip) {
@@ -160,9 +171,11 @@ function renderPolicyMaps(data, container, tip) {
     const legend = document.createElement('canvas');
     legend.className = 'map-legend';
     row.append(legend);
-    const geo = drawMap(canvases[0], map, 'greedy action', (s) => actionRgb(map.action[s], map.levels), mine);
+    const flat = (s) => map.flat[s] === 1;
+    const geo = drawMap(canvases[0], map, 'greedy action',
+                        (s) => (flat(s) ? NO_PREFERENCE_RGB : actionRgb(map.action[s], map.levels)), mine);
     drawMap(canvases[1], map, `its value (${vmin.toFixed(2)} … ${vmax.toFixed(2)})`,
-            (s) => valueRgb((map.value[s] - vmin) / (vmax - vmin || 1)), mine);
+            (s) => (flat(s) ? NO_PREFERENCE_RGB : valueRgb((map.value[s] - vmin) / (vmax - vmin || 1))), mine);
     drawActionLegend(legend, map);
     for (const c of canvases) {
       c.addEventListener('mousemove', (e) => {

@@ -82,7 +82,14 @@ class LinePlot {
     g.clearRect(0, 0, w, h);
     g.fillStyle = '#ffffff';
     g.fillRect(0, 0, w, h);
-    const area = { x: 62, y: 30, w: w - 62 - 16, h: h - 30 - 38 };
+    // The legend goes beside the title, or on a row of its own when they would overlap.
+    g.font = PLOT_FONT;
+    const legendW = o.series.reduce((sum, s) => sum + g.measureText(s.name).width + 42, 0);
+    g.font = '600 13px system-ui, "DejaVu Sans", sans-serif';
+    const titleW = g.measureText(o.title).width;
+    const twoRows = 62 + titleW + 24 + legendW > w - 16;
+    const top = twoRows ? 46 : 30, legendY = twoRows ? 31 : 13;
+    const area = { x: 62, y: top, w: w - 62 - 16, h: h - top - 38 };
     const r = this.range();
     const X = (x) => area.x + ((x - r.xmin) / (r.xmax - r.xmin || 1)) * area.w;
     const Y = (y) => area.y + (1 - (y - r.ymin) / (r.ymax - r.ymin || 1)) * area.h;
@@ -99,12 +106,12 @@ class LinePlot {
     g.textAlign = 'right';
     for (const s of [...o.series].reverse()) {
       g.fillStyle = '#1d2330';
-      g.fillText(s.name, lx, 13);
+      g.fillText(s.name, lx, legendY);
       lx -= g.measureText(s.name).width + 6;
       g.strokeStyle = s.color;
       g.lineWidth = 2.5;
       g.setLineDash(s.dash || []);
-      g.beginPath(); g.moveTo(lx - 22, 13); g.lineTo(lx, 13); g.stroke();
+      g.beginPath(); g.moveTo(lx - 22, legendY); g.lineTo(lx, legendY); g.stroke();
       g.setLineDash([]);
       lx -= 36;
     }
@@ -116,8 +123,11 @@ class LinePlot {
       g.fillStyle = b.color;
       g.fillRect(X(b.x0), area.y, X(b.x1) - X(b.x0), area.h);
       if (b.label) {
-        g.fillStyle = '#7a8290'; g.textAlign = 'left';
-        g.fillText(b.label, X(b.x0) + 4, area.y + 10);
+        // A narrow band (the landing) gets its label to the left of its end.
+        const narrow = X(b.x1) - X(b.x0) < g.measureText(b.label).width + 8;
+        g.fillStyle = '#7a8290';
+        g.textAlign = narrow ? 'right' : 'left';
+        g.fillText(b.label, narrow ? X(b.x1) - 4 : X(b.x0) + 4, area.y + 10);
       }
     }
     g.restore();
@@ -161,7 +171,6 @@ class LinePlot {
         const x = X(s.x[i]), y = Y(s.y[i]);
         if (!pen) g.moveTo(x, y);
         else if (s.step) { g.lineTo(x, lastY); g.lineTo(x, y); }
-        else if (s.wrap && Math.abs(s.y[i] - s.y[i - 1]) > s.wrap) g.moveTo(x, y);
         else g.lineTo(x, y);
         pen = true; lastY = y;
       }
@@ -178,10 +187,14 @@ class LinePlot {
         g.textBaseline = 'middle';
         g.textAlign = x > area.x + area.w - 150 ? 'right' : 'left';
         const dx = g.textAlign === 'right' ? -9 : 9;
+        // Keep the label inside the area: flip it to the other side of the point if needed.
+        let ly = y + (m.dy || 0);
+        if (ly < area.y + 9 || ly > area.y + area.h - 9) ly = y - (m.dy || 0);
+        ly = Math.min(Math.max(ly, area.y + 9), area.y + area.h - 9);
         g.lineWidth = 3; g.strokeStyle = 'rgba(255,255,255,0.9)';
-        g.strokeText(m.label, x + dx, y + (m.dy || 0));
+        g.strokeText(m.label, x + dx, ly);
         g.fillStyle = '#1d2330';
-        g.fillText(m.label, x + dx, y + (m.dy || 0));
+        g.fillText(m.label, x + dx, ly);
         g.font = PLOT_FONT;
       }
     }

@@ -49,9 +49,9 @@ function renderLandings() {
     });
     card.append(el('h3', {}, f.label));
     const big = el('div', { class: 'big mono' });
-    big.append(el('span', { class: 'psi' }, `psi ${L.psi_deg.toFixed(2)}°`), document.createTextNode('  '),
-               el('span', { class: 'theta' }, `theta ${L.theta_deg.toFixed(2)}°`), document.createTextNode('  '),
-               el('span', { class: 'tilt' }, `tilt ${L.tilt_deg.toFixed(2)}°`));
+    big.append(el('span', { class: 'psi' }, `psi ${deg(L.psi_deg, 2)}`), document.createTextNode('  '),
+               el('span', { class: 'theta' }, `theta ${deg(L.theta_deg, 2)}`), document.createTextNode('  '),
+               el('span', { class: 'tilt' }, `tilt ${deg(L.tilt_deg, 2)}`));
     card.append(big);
     const v = el('div', { class: `verdict ${L.on_feet ? 'yes' : 'no'}` },
                  L.landed ? (L.on_feet ? 'landed on its feet' : 'landed, not on its feet') : 'never touched the ground');
@@ -78,6 +78,16 @@ function phaseBands(f) {
   return bands;
 }
 
+// The value of angle a (deg) on the branch nearest ref: a + 360 k.
+const sameBranch = (a, ref) => a + 360 * Math.round((ref - a) / 360);
+
+// An angle series made continuous (no jumps of a turn), its first value on ref's branch.
+function unwrapDeg(a, ref) {
+  const out = new Array(a.length);
+  for (let i = 0; i < a.length; ++i) out[i] = i === 0 ? sameBranch(a[0], ref) : sameBranch(a[i], out[i - 1]);
+  return out;
+}
+
 function renderFig7() {
   const [un, le] = D.flights;
   const t = le.t_s, bands = phaseBands(le);
@@ -100,20 +110,26 @@ function renderFig7() {
       { name: 'servo 2 command', x: t, y: le.cmd2_rad_s, color: '#00897b', step: true },
     ],
   }));
+  // psi is continuous through +-180 deg here (unwrapped), so a roll over the top reads as one
+  // motion; the firmware's estimate and the unlearned robot start on the same branch.
   const L = le.landing;
+  const psi = unwrapDeg(le.psi_deg, le.psi_deg[0]);
+  const landIdx = Math.max(0, le.t_s.findIndex((x) => x >= tLand));
+  const psiLand = sameBranch(L.psi_deg, psi[landIdx]);
+  const plotted = Math.abs(psiLand - L.psi_deg) > 1e-9 ? ` (plotted as ${psiLand.toFixed(1)}°)` : '';
   plots.push(new LinePlot($('plot-posture'), {
-    title: 'Posture: psi and theta (plant), the firmware\'s estimate, and the unlearned robot', xlabel: 'time (s)',
+    title: 'Posture: psi (unwrapped) and theta, plant and firmware estimate', xlabel: 'time (s)',
     ylabel: 'angle (deg)', bands,
     series: [
-      { name: 'psi', x: t, y: le.psi_deg, color: '#8e24aa', wrap: 180, width: 2.5 },
+      { name: 'psi', x: t, y: psi, color: '#8e24aa', width: 2.5 },
       { name: 'theta', x: t, y: le.theta_deg, color: '#1e9e5a', width: 2.5 },
-      { name: 'psi (firmware)', x: t, y: le.est_psi_deg, color: '#e08bd9', wrap: 180, dash: [6, 4] },
+      { name: 'psi (firmware)', x: t, y: unwrapDeg(le.est_psi_deg, psi[0]), color: '#e08bd9', dash: [6, 4] },
       { name: 'theta (firmware)', x: t, y: le.est_theta_deg, color: '#8fd19e', dash: [6, 4] },
-      { name: 'psi unlearned', x: un.t_s, y: un.psi_deg, color: '#a0522d', wrap: 180, width: 1.5 },
+      { name: 'psi unlearned', x: un.t_s, y: unwrapDeg(un.psi_deg, psi[0]), color: '#a0522d', width: 1.5 },
     ],
     markers: L.landed ? [
-      { x: tLand, y: L.psi_deg, label: `landing psi ${L.psi_deg.toFixed(2)}°`, dy: -12 },
-      { x: tLand, y: L.theta_deg, label: `landing theta ${L.theta_deg.toFixed(2)}°`, dy: 12 },
+      { x: tLand, y: psiLand, label: `landing psi ${L.psi_deg.toFixed(2)}°${plotted}`, dy: psiLand > L.theta_deg ? -12 : 12 },
+      { x: tLand, y: L.theta_deg, label: `landing theta ${L.theta_deg.toFixed(2)}°`, dy: psiLand > L.theta_deg ? 12 : -12 },
     ] : [],
   }));
   return plots;

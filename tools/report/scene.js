@@ -22,9 +22,9 @@ const BODY_COLOURS = {
   rear: { body: '#3f82e0', foot: '#173d78' },
 };
 // Where each flight is drawn: side by side along world y (the drops themselves start at x = y = 0).
-const FLIGHT_OFFSET_Y_M = [-0.16, 0.16];
-// The height ruler stands behind the pair, between them as seen from the default camera.
-const RULER_X_M = -0.3, RULER_Y_M = 0.3;
+const FLIGHT_OFFSET_Y_M = { 2: [-0.16, 0.16], 3: [-0.3, 0, 0.3] };
+// The height ruler stands behind the robots, clear of them as seen from the default camera.
+const RULER_X_M = -0.7, RULER_Y_M = -0.15;
 
 class Replay {
   constructor(THREE, OrbitControls, canvas, data, onTime) {
@@ -62,7 +62,8 @@ class Replay {
     Object.assign(sun.shadow.camera, { left: -1, right: 1, top: 1, bottom: -1, near: 0.1, far: 6 });
     scene.add(sun);
     this.addGround();
-    this.robots = data.flights.map((f, i) => this.addRobot(f, FLIGHT_OFFSET_Y_M[i] ?? 0));
+    const offsets = FLIGHT_OFFSET_Y_M[data.flights.length] || data.flights.map((_, i) => 0.3 * i);
+    this.robots = data.flights.map((f, i) => this.addRobot(f, offsets[i]));
 
     new ResizeObserver(() => this.resize()).observe(canvas);
     this.resize();
@@ -100,7 +101,9 @@ class Replay {
     this.dirty = true;
   }
 
-  textSprite(text, heightM, colour) {
+  // A text label facing the camera: heightM tall in the world, or, with fixed, a constant
+  // fraction of the view's height whatever its distance.
+  textSprite(text, heightM, colour, fixed = false) {
     const THREE = this.THREE;
     const c = document.createElement('canvas');
     const g = c.getContext('2d');
@@ -116,7 +119,7 @@ class Replay {
     g.fillText(text, 12, c.height / 2);
     const tex = new THREE.CanvasTexture(c);
     tex.colorSpace = THREE.SRGBColorSpace;
-    const sprite = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex, depthTest: false }));
+    const sprite = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex, depthTest: false, sizeAttenuation: !fixed }));
     sprite.scale.set((heightM * c.width) / c.height, heightM, 1);
     sprite.renderOrder = 10;
     return sprite;
@@ -124,7 +127,7 @@ class Replay {
 
   addGround() {
     const THREE = this.THREE;
-    const ground = new THREE.Mesh(new THREE.PlaneGeometry(6, 6),
+    const ground = new THREE.Mesh(new THREE.PlaneGeometry(20, 20),
                                   new THREE.MeshStandardMaterial({ color: '#cfd6de', roughness: 0.95 }));
     ground.receiveShadow = true;
     this.scene.add(ground);
@@ -166,8 +169,8 @@ class Replay {
       return mesh;
     });
     const landing = flight.landing;
-    const label = this.textSprite(flight.label.split(':')[0], 0.026,
-                                  landing.on_feet ? '#1d7d3a' : '#b3261e');
+    const label = this.textSprite(flight.label.split(':')[0], 0.045,
+                                  landing.on_feet ? '#1d7d3a' : '#b3261e', true);
     this.scene.add(label);
     return { flight, meshes, offsetY, label, q: new THREE.Quaternion(), q2: new THREE.Quaternion() };
   }
