@@ -127,7 +127,7 @@ class LinePlot {
         const narrow = X(b.x1) - X(b.x0) < g.measureText(b.label).width + 8;
         g.fillStyle = '#7a8290';
         g.textAlign = narrow ? 'right' : 'left';
-        g.fillText(b.label, narrow ? X(b.x1) - 4 : X(b.x0) + 4, area.y + 10);
+        g.fillText(b.label, narrow ? X(b.x1) - 4 : X(b.x0) + 4, area.y + area.h - 10);
       }
     }
     g.restore();

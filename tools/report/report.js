@@ -246,7 +246,16 @@ try {
     $('scrubber').value = String(t);
     $('time-label').textContent = `${t.toFixed(3)} s`;
     const phases = ['held', 'falling', 'landed'];
-    $('overlay-time').textContent = `t = ${t.toFixed(3)} s` + (t < D.meta.hold_s ? ' (held)' : '');
+    // The time and, per robot, its posture at this frame (plant values).
+    const lines = [`t = ${t.toFixed(3)} s` + (t < D.meta.hold_s ? ' (held)' : '')];
+    if (replay) {
+      for (const r of replay.robots) {
+        const i = replay.frameAt(r.flight, t).i, f = r.flight;
+        lines.push(`${f.label.split(':')[0].padEnd(10)} psi ${deg(f.psi_deg[i]).padStart(7)} ` +
+                   `theta ${deg(f.theta_deg[i]).padStart(6)} tilt ${deg(f.tilt_deg[i]).padStart(6)}`);
+      }
+    }
+    $('overlay-time').textContent = lines.join('\n');
     $('phase-label').textContent = replay ? replay.robots.map((r) => `${r.flight.label.split(':')[0]} ${phases[r.phase]}`).join(', ') : '';
     for (const p of fig7) p.setCursor(t);
   });

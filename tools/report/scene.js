@@ -23,8 +23,8 @@ const BODY_COLOURS = {
 };
 // Where each flight is drawn: side by side along world y (the drops themselves start at x = y = 0).
 const FLIGHT_OFFSET_Y_M = { 2: [-0.16, 0.16], 3: [-0.3, 0, 0.3] };
-// The height ruler stands behind the robots, clear of them as seen from the default camera.
-const RULER_X_M = -0.7, RULER_Y_M = -0.15;
+// The height ruler stands to the right of the robots as the default camera sees them.
+const RULER_X_M = 0.1, RULER_Y_M = 0.55;
 
 class Replay {
   constructor(THREE, OrbitControls, canvas, data, onTime) {
