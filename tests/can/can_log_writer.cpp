@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   logger.Log(t_ns, can::EncodeImuGyro(can::ImuVector{1, {-32767, 0, 32767}}));
   logger.Log(t_ns, can::EncodeImuAccel(can::ImuVector{1, {0, 0, 2048}}));
   logger.Log(t_ns, can::Encode(can::TelemetryStatus{1, can::Phase::kFalling, 0, 300}));
-  logger.Log(t_ns, can::Encode(can::TelemetryAttitude{-32768, 100, 32768, 3, 1}));
+  logger.Log(t_ns, can::Encode(can::TelemetryAttitude{-32768, 100, 1023, 3}));
   logger.Log(t_ns, can::Encode(can::TelemetryServo{{1, 2}, {3, 4}}));
   logger.Log(t_ns, can::Encode(can::TelemetryBus{1, 2, 3, 4}));
   logger.Log(t_ns, can::Encode(can::LockstepSync{7, 4}));

@@ -114,16 +114,16 @@ TEST(Telemetry, StatusLayoutAndRanges) {
 }
 
 TEST(Telemetry, AttitudeLayoutAndRanges) {
-  TelemetryAttitude a{-32768, 16384, 32768, 24, 9};
+  TelemetryAttitude a{-32768, 16384, 1023, 24};
   const Frame f = Encode(a);
   EXPECT_EQ(f.id, 0x101U);
-  EXPECT_EQ(DataOf(f), (Bytes{0x00, 0x80, 0x00, 0x40, 0x00, 0x80, 24, 9}));
+  EXPECT_EQ(DataOf(f), (Bytes{0x00, 0x80, 0x00, 0x40, 0xFF, 0x03, 24, 0}));
   TelemetryAttitude d;
   ASSERT_EQ(Decode(f, &d), Status::kOk);
   EXPECT_EQ(d.psi_bam16, -32768);  // -180 deg is a valid binary angle (unlike IMU 0x8000)
-  EXPECT_EQ(d.tilt_bam16, 32768);
+  EXPECT_EQ(d.state_index, 1023);
   Frame bad = f;
-  bad.data[4] = 0x01;  // tilt 32769 > 180 deg
+  bad.data[7] = 0x01;  // reserved byte
   EXPECT_EQ(Decode(bad, &d), Status::kOutOfRange);
   bad = f;
   bad.data[6] = 25;  // no action 25

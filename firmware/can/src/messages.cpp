@@ -129,9 +129,9 @@ Frame Encode(const TelemetryAttitude& m) {
   Frame f = Make(kTelemetryAttitudeId, 8);
   PutI16Le(&f.data[0], m.psi_bam16);
   PutI16Le(&f.data[2], m.theta_bam16);
-  PutU16Le(&f.data[4], m.tilt_bam16);
+  PutU16Le(&f.data[4], m.state_index);
   f.data[6] = m.action;
-  f.data[7] = m.policy_step;
+  f.data[7] = 0;
   return f;
 }
 
@@ -140,17 +140,15 @@ Status Decode(const Frame& f, TelemetryAttitude* out) {
   if (s != Status::kOk) {
     return s;
   }
-  const uint16_t tilt = GetU16Le(&f.data[4]);
   const uint8_t action = f.data[6];
-  if (tilt > kTiltMaxBam16 || (action >= kActionCount && action != kNoAction)) {
+  if ((action >= kActionCount && action != kNoAction) || f.data[7] != 0) {
     return Status::kOutOfRange;
   }
   if (out != nullptr) {
     out->psi_bam16 = GetI16Le(&f.data[0]);
     out->theta_bam16 = GetI16Le(&f.data[2]);
-    out->tilt_bam16 = tilt;
+    out->state_index = GetU16Le(&f.data[4]);
     out->action = action;
-    out->policy_step = f.data[7];
   }
   return Status::kOk;
 }

@@ -313,7 +313,7 @@ void SocketCanBoard::PublishImpl(const fw::Telemetry& t) {
   a.psi_bam16 = Top16(t.psi);
   a.theta_bam16 = Top16(t.theta);
   a.action = t.action < can::kActionCount ? t.action : can::kNoAction;
-  a.policy_step = static_cast<uint8_t>(t.state_index & 0xFFU);
+  a.state_index = static_cast<uint16_t>(t.state_index > 0xFFFFU ? 0xFFFFU : t.state_index);
   Transmit(can::Encode(a));
   can::TelemetryServo s;
   for (int i = 0; i < fw::kNumServos; ++i) {

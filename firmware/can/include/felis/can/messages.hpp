@@ -49,18 +49,17 @@ struct TelemetryStatus {
   uint32_t time_ms = 0;
 };
 
-// 0x101, DLC 8: psi i16 | theta i16 | tilt u16 | action u8 | policy_step u8. Angles are the top
-// 16 bits of the firmware's 32-bit binary angles (1 LSB = 360/65536 deg); tilt lies in
-// [0, 180] deg = [0, 32768]; action is 0..24 or kNoAction.
+// 0x101, DLC 8: psi i16 | theta i16 | state_index u16 | action u8 | reserved u8 (0). Angles
+// are the top 16 bits of the firmware's 32-bit binary angles (1 LSB = 360/65536 deg); the
+// state index is the policy's last quantized state (saturated at 65535); action is 0..24 or
+// kNoAction.
 inline constexpr uint8_t kActionCount = 25;
 inline constexpr uint8_t kNoAction = 0xFF;
-inline constexpr uint16_t kTiltMaxBam16 = 32768;
 struct TelemetryAttitude {
   int16_t psi_bam16 = 0;
   int16_t theta_bam16 = 0;
-  uint16_t tilt_bam16 = 0;
+  uint16_t state_index = 0;
   uint8_t action = kNoAction;
-  uint8_t policy_step = 0;
 };
 
 // 0x102, DLC 8: target1 i16 | target2 i16 (binary angle, top 16 bits) | cmd1 i16 | cmd2 i16
