@@ -26,6 +26,7 @@ const { chromium } = require('playwright-core');
 let failed = 0, passed = 0;
 function check(ok, what, detail = '') {
   if (ok) { passed++; console.log(`ok   ${what}`); } else { failed++; console.log(`FAIL ${what} ${detail}`); }
+  if (process.env.FELIS_TEST_VERBOSE) console.log(`     ${detail}`);
 }
 
 mkdirSync(args.out, { recursive: true });
@@ -96,12 +97,19 @@ try {
     }
     return { orange, blue, nonBackground, hash, pixels: d.length / 4, data: Array.from(d.filter((_, i) => i % 4 !== 3)) };
   });
+  // The camera stays put (follow off), so what changes between frames is the robots.
+  await scrubTo(0.2);
+  await page.uncheck('#follow');
   await scrubTo(0.2);
   const held = await sceneStats();
   await page.locator('#viewport').screenshot({ path: path.join(args.out, 'scene-held.png') });
-  await scrubTo(1.05);
+  await scrubTo(0.6);
   const falling = await sceneStats();
-  await page.locator('#viewport').screenshot({ path: path.join(args.out, 'scene-late.png') });
+  await page.locator('#viewport').screenshot({ path: path.join(args.out, 'scene-falling.png') });
+  check(falling.orange > 200 && falling.blue > 200, 'the robots are still in view 0.3 s into the fall',
+        `orange ${falling.orange}, blue ${falling.blue}`);
+  check(await page.evaluate(() => Math.abs(window.felisReport.replay.time - 0.6) < 1e-9),
+        'the scrubber sets the replay time');
   check(held.nonBackground > held.pixels * 0.05, '3D canvas draws non-background pixels',
         `${held.nonBackground} of ${held.pixels}`);
   check(held.orange > 200 && held.blue > 200, '3D canvas shows the front (orange) and rear (blue) bodies',
@@ -111,9 +119,11 @@ try {
     if (Math.abs(held.data[i] - falling.data[i]) + Math.abs(held.data[i + 1] - falling.data[i + 1]) +
         Math.abs(held.data[i + 2] - falling.data[i + 2]) > 30) changed++;
   }
-  check(changed > 2000, 'moving the scrubber changes the drawn frame', `${changed} pixels changed`);
-  check(await page.evaluate(() => Math.abs(window.felisReport.replay.time - 1.05) < 1e-9),
-        'the scrubber sets the replay time');
+  check(changed > 1000, 'moving the scrubber changes the drawn frame', `${changed} pixels changed`);
+  // And the late view, camera following, for the screenshots.
+  await page.check('#follow');
+  await scrubTo(1.1);
+  await page.locator('#viewport').screenshot({ path: path.join(args.out, 'scene-late.png') });
 
   // Plots: each expected series' colour appears inside the plot area (legends are outside it).
   const extendedCurve = existsSync(path.join(args.policies, 'extended-learning.csv'));

@@ -56,7 +56,7 @@ class Replay {
 
     scene.add(new THREE.HemisphereLight('#ffffff', '#7d8590', 1.6));
     const sun = new THREE.DirectionalLight('#ffffff', 2.2);
-    sun.position.set(0.8, -0.6, 2.5);
+    sun.position.set(0.35, -0.25, 3);  // nearly overhead: a shadow under each robot reads as its height
     sun.castShadow = true;
     sun.shadow.mapSize.set(1024, 1024);
     Object.assign(sun.shadow.camera, { left: -1, right: 1, top: 1, bottom: -1, near: 0.1, far: 6 });
