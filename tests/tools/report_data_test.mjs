@@ -7,7 +7,7 @@
 //
 // node report_data_test.mjs --felis BIN --out DIR --policies config/policies
 import { execFileSync, spawnSync } from 'node:child_process';
-import { existsSync, mkdirSync, readFileSync, statSync, writeFileSync } from 'node:fs';
+import { copyFileSync, existsSync, mkdirSync, readFileSync, statSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 
 const args = Object.fromEntries(process.argv.slice(2).reduce((acc, a, i, all) => {
@@ -80,5 +80,15 @@ for (const [argv, text] of [[['demo', '--policy', path.join(args.out, 'missing.q
   check(r.status !== 0 && (r.stderr + r.stdout).includes(text), `felis ${argv.join(' ')} fails naming ${text}`,
         `exit ${r.status}: ${r.stderr}`);
 }
+// Without the npm packages (no `npm ci` in tools/report) the command says what to run.
+const bare = path.join(args.out, 'report-without-npm');
+mkdirSync(bare, { recursive: true });
+const reportDir = path.resolve(path.dirname(new URL(import.meta.url).pathname), '../../tools/report');
+for (const f of ['report.html', 'report.css', 'plot.js', 'scene.js', 'maps.js', 'report.js']) {
+  copyFileSync(path.join(reportDir, f), path.join(bare, f));
+}
+const r = spawnSync(args.felis, ['demo', '--out', outDir], { encoding: 'utf8', env: { ...process.env, FELIS_REPORT_DIR: bare } });
+check(r.status !== 0 && r.stderr.includes('npm ci'), 'without the npm packages felis demo says to run npm ci',
+      `exit ${r.status}: ${r.stderr}`);
 console.log(`${passed} passed, ${failed} failed`);
 process.exit(failed ? 1 : 0);
