@@ -19,7 +19,8 @@ add_library(felis_sim STATIC
   src/closed_loop.cpp
   src/sarsa.cpp
   src/trainer.cpp
-  src/planner.cpp)
+  src/planner.cpp
+  src/variation.cpp)
 target_include_directories(felis_sim PUBLIC include)
 target_compile_definitions(felis_sim PRIVATE FELIS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(felis_sim

@@ -33,11 +33,12 @@ class EpsilonGreedy : public fw::ActionSelector {
 }  // namespace
 
 Trainer::Trainer(const RobotParams& params, const SarsaConfig& cfg, const fw::StateSpace& space,
-                 InitialSampler sampler)
+                 InitialSampler sampler, ParamsSampler params_sampler)
     : params_(params),
       cfg_(cfg),
       q_(MakeQFunction(space, params.ActionCount(), cfg.q_init)),
       sampler_(std::move(sampler)),
+      params_sampler_(std::move(params_sampler)),
       shape_(PolicyFromBytes(ExportPolicy(space, q_.q, params.controller), "training table",
                              params)) {}
 
@@ -51,8 +52,9 @@ EpisodeResult Trainer::RunEpisode(int episode, std::vector<Step>* steps) const {
   const PostureDeg start = sampler_(seed);
   const double epsilon = EpsilonAt(cfg_, episode);
   EpsilonGreedy selector(q_, epsilon, seed ^ 0x5a75a5a5ull, steps);
+  const RobotParams robot = params_sampler_ ? params_sampler_(params_, seed) : params_;
   const Flight flight =
-      FlyClosedLoop(params_, {start.psi_deg, start.theta_deg, seed}, shape_, {}, &selector);
+      FlyClosedLoop(robot, {start.psi_deg, start.theta_deg, seed}, shape_, {}, &selector);
   EpisodeResult r{start.psi_deg, start.theta_deg, LandingReward(flight.landing), flight.landing,
                   epsilon};
   return r;

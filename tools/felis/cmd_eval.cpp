@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "felis/sim/closed_loop.hpp"
 #include "felis/sim/sarsa.hpp"
+#include "felis/sim/variation.hpp"
 #include "progress.hpp"
 
 namespace felis::tools {
@@ -48,8 +49,10 @@ std::vector<sim::PostureDeg> InitialConditions(const std::string& spec, uint64_t
       for (double theta : {0.0, 15.0, -15.0}) out.push_back({psi, theta});
     }
   } else if (spec.rfind("random:", 0) == 0) {
-    std::uniform_real_distribution<double> roll(-180.0, 180.0), pitch(-15.0, 15.0);
-    for (long i = count("random:"); i > 0; --i) out.push_back({roll(rng), pitch(rng)});
+    const long n = count("random:");
+    for (long i = 0; i < n; ++i)
+      out.push_back(
+          sim::RandomOrientation(sim::EpisodeSeed(seed ^ 0xe7a1ull, static_cast<int>(i))));
   } else if (spec.rfind("sphere:", 0) == 0) {
     std::normal_distribution<double> n01(0.0, 1.0);
     for (long i = count("sphere:"); i > 0; --i) {
@@ -89,23 +92,9 @@ std::vector<sim::PostureDeg> InitialConditions(const std::string& spec, uint64_t
   return out;
 }
 
-sim::RobotParams CaseParams(sim::RobotParams p, const EvalOptions& o, uint64_t case_seed) {
-  if (o.noise == "off") {
-    p.imu.gyro_noise_dps_rthz = p.imu.accel_noise_ug_rthz = 0;
-    p.imu.gyro_bias_max_dps = p.imu.accel_bias_max_mg = 0;
-  }
-  if (o.randomize_pct > 0) {
-    std::mt19937_64 rng(case_seed ^ 0xabcdefull);
-    std::uniform_real_distribution<double> u(1.0 - o.randomize_pct / 100,
-                                             1.0 + o.randomize_pct / 100);
-    p.body.front_mass_kg *= u(rng);
-    p.body.rear_mass_kg *= u(rng);
-    p.leg.box_mass_kg *= u(rng);
-    p.servo.torque_limit_n_m *= u(rng);
-    p.servo.speed_limit_rad_s *= u(rng);
-    p.servo.time_constant_s *= u(rng);
-  }
-  return p;
+sim::RobotParams CaseParams(const sim::RobotParams& p, const EvalOptions& o, uint64_t case_seed) {
+  const sim::RobotParams r = sim::RandomizeParams(p, o.randomize_pct, case_seed);
+  return o.noise == "off" ? sim::WithoutSensorNoise(r) : r;
 }
 
 double Percentile(std::vector<double> v, double q) {

@@ -11,6 +11,7 @@
 #include "checkpoint.hpp"
 #include "commands.hpp"
 #include "felis/sim/trainer.hpp"
+#include "felis/sim/variation.hpp"
 #include "progress.hpp"
 
 namespace felis::tools {
@@ -46,9 +47,12 @@ void EnsureDirectory(const std::string& dir) {
 
 Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
   auto o = std::make_shared<TrainOptions>();
-  app.add_option("--mode", o->mode, "paper: the seed paper's Sarsa (psi x theta, from 180 deg)")
+  app.add_option("--mode", o->mode,
+                 "paper: the seed paper's Sarsa (psi x theta 32 x 32, from 180 deg); extended: "
+                 "psi x theta x joint angles (16 x 4 x 5 x 5), any roll and |pitch| <= 15 deg, "
+                 "sensor noise, 10 % robot randomization")
       ->capture_default_str()
-      ->check(CLI::IsMember({"paper"}));
+      ->check(CLI::IsMember({"paper", "extended"}));
   app.add_option("--episodes", o->episodes, "episodes to train (default 6000)")
       ->check(CLI::Range(1, 10000000));
   app.add_option("--seed", o->seed, "training seed")->capture_default_str();
@@ -56,7 +60,9 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
                  "worker threads (default: all cores); the result "
                  "does not depend on it")
       ->check(CLI::Range(0, 256));
-  app.add_option("--out", o->out_dir, "output directory: policy.qtab, learning.csv, checkpoint")
+  app.add_option("--out", o->out_dir,
+                 "output directory: policy.qtab, learning.csv, checkpoint "
+                 "(extended default: out/train-extended)")
       ->capture_default_str();
   app.add_option("--alpha", o->cfg.alpha, "Sarsa step size")
       ->capture_default_str()
@@ -87,10 +93,19 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
     sim::SarsaConfig cfg = o->cfg;
     cfg.seed = o->seed;
     if (o->episodes > 0) cfg.episodes = o->episodes;
-    const fw::StateSpace space = fw::PaperStateSpace();
-    auto sampler = [](uint64_t) { return sim::PostureDeg{180.0, 0.0}; };
+    const bool extended = o->mode == "extended";
+    const fw::StateSpace space = extended ? sim::ExtendedStateSpace() : fw::PaperStateSpace();
+    sim::InitialSampler sampler = [](uint64_t) { return sim::PostureDeg{180.0, 0.0}; };
+    sim::ParamsSampler params_sampler;
+    if (extended) {
+      sampler = [](uint64_t seed) { return sim::RandomOrientation(seed); };
+      params_sampler = [](const sim::RobotParams& p, uint64_t seed) {
+        return sim::RandomizeParams(p, 10.0, seed);
+      };
+    }
     std::string dir = o->out_dir;
-    sim::Trainer trainer(params, cfg, space, sampler);
+    if (extended && dir == "out/train-paper") dir = "out/train-extended";
+    sim::Trainer trainer(params, cfg, space, sampler, params_sampler);
     if (!o->resume_dir.empty()) {
       dir = o->resume_dir;
       sim::QFunction q = trainer.q();
@@ -99,7 +114,7 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
       if (meta.mode != o->mode) {
         throw std::runtime_error(dir + ": checkpoint is of mode " + meta.mode);
       }
-      trainer = sim::Trainer(params, meta.cfg, space, sampler);
+      trainer = sim::Trainer(params, meta.cfg, space, sampler, params_sampler);
       trainer.Restore(std::move(q), std::move(history));
       std::fprintf(stderr, "resuming %s at episode %d of %d\n", dir.c_str(), meta.episodes_done,
                    meta.cfg.episodes);

@@ -13,11 +13,13 @@ namespace felis::sim {
 
 // Initial orientation of an episode from its seed.
 using InitialSampler = std::function<PostureDeg(uint64_t episode_seed)>;
+// The robot of an episode from its seed (randomization); default: the nominal robot.
+using ParamsSampler = std::function<RobotParams(const RobotParams& nominal, uint64_t episode_seed)>;
 
 class Trainer {
  public:
   Trainer(const RobotParams& params, const SarsaConfig& cfg, const fw::StateSpace& space,
-          InitialSampler sampler);
+          InitialSampler sampler, ParamsSampler params_sampler = {});
 
   // Continues from a checkpoint: the table and the episodes already done.
   void Restore(QFunction q, std::vector<EpisodeResult> history);
@@ -39,6 +41,7 @@ class Trainer {
   SarsaConfig cfg_;
   QFunction q_;
   InitialSampler sampler_;
+  ParamsSampler params_sampler_;
   Policy shape_;  // a table with the state space and levels (values unused while training)
   std::vector<EpisodeResult> history_;
 };

@@ -1,0 +1,29 @@
+// SPDX-License-Identifier: MIT
+// What varies between episodes beyond the paper: the drop orientation, sensor noise, and the
+// robot's own figures (manufacturing spread), each drawn from a seed so runs reproduce.
+#pragma once
+
+#include <cstdint>
+
+#include "felis/fw/state.hpp"
+#include "felis/sim/posture.hpp"
+#include "felis/sim/robot_params.hpp"
+
+namespace felis::sim {
+
+// Any roll, pitch within +-max_pitch_deg (DESIGN.md sec. 6: a larger pitch cannot be corrected
+// by this body with zero angular momentum).
+PostureDeg RandomOrientation(uint64_t seed, double max_pitch_deg = 15.0);
+
+// Scales the masses, servo torque, speed and lag by independent factors in 1 +- pct/100.
+RobotParams RandomizeParams(RobotParams p, double pct, uint64_t seed);
+
+// No IMU noise or bias.
+RobotParams WithoutSensorNoise(RobotParams p);
+
+// The extended state (the paper's future work: the joint state makes it closer to Markov):
+// psi 16 bins (wrapping), theta 4 bins over [-45, 45) deg (clamped), each joint angle 5 bins
+// centred on the action levels: 1600 states x 25 actions.
+fw::StateSpace ExtendedStateSpace();
+
+}  // namespace felis::sim
