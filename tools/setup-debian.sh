@@ -16,7 +16,7 @@ packages=(
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
   # CAN: codec fuzzing, candump log tools, and the vcan VM (Debian's kernel has the CAN modules)
   clang-14 libclang-rt-14-dev can-utils python3-can qemu-system-x86 linux-image-amd64 busybox-static
-  cpio kmod
+  cpio kmod python3-canmatrix
   # ---- demo report (tools/report; owner: demo): headless Chromium for its browser test, node
   chromium nodejs
 )
