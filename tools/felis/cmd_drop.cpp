@@ -10,6 +10,7 @@
 #include "felis/sim/closed_loop.hpp"
 #include "felis/sim/open_loop.hpp"
 #include "felis/sim/trace.hpp"
+#include "landing_json.hpp"
 
 namespace felis::tools {
 namespace {
@@ -109,18 +110,10 @@ Runner AddDropCommand(CLI::App& app, const CommonOptions& common) {
     }
     if (trace && !trace->flush()) throw std::runtime_error(o->trace_path + ": write failed");
     if (o->json) {
-      nlohmann::json j = {{"landed", r.landed},
-                          {"on_feet", r.on_feet},
-                          {"fall_time_s", r.fall_time_s},
-                          {"psi_deg", r.psi_deg},
-                          {"theta_deg", r.theta_deg},
-                          {"tilt_deg", r.tilt_deg},
-                          {"first_contact", r.first_contact_box},
-                          {"angmom_drift", r.angmom_drift_kg_m2_s},
-                          {"peak_body_angmom", r.peak_body_angmom_kg_m2_s},
-                          {"psi0_deg", o->psi0_deg},
-                          {"theta0_deg", o->theta0_deg},
-                          {"seed", o->seed}};
+      nlohmann::json j = LandingJson(r);
+      j["psi0_deg"] = o->psi0_deg;
+      j["theta0_deg"] = o->theta0_deg;
+      j["seed"] = o->seed;
       std::printf("%s\n", j.dump().c_str());
     } else {
       std::printf("drop from psi0 = %.1f deg, theta0 = %.1f deg, %.2f m, g = %.4f m/s^2\n",

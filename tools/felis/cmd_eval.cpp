@@ -2,14 +2,13 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <thread>
 
 #include "commands.hpp"
-#include "felis/sim/closed_loop.hpp"
+#include "felis/sim/evaluation.hpp"
 #include "felis/sim/sarsa.hpp"
 #include "felis/sim/variation.hpp"
 #include "progress.hpp"
@@ -45,9 +44,7 @@ std::vector<sim::PostureDeg> InitialConditions(const std::string& spec, uint64_t
     return v;
   };
   if (spec == "grid") {
-    for (double psi : {180.0, 135.0, 90.0, 45.0, -45.0, -90.0, -135.0}) {
-      for (double theta : {0.0, 15.0, -15.0}) out.push_back({psi, theta});
-    }
+    out = sim::TableTwoGrid();
   } else if (spec.rfind("random:", 0) == 0) {
     const long n = count("random:");
     for (long i = 0; i < n; ++i)
@@ -129,27 +126,15 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
     const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
     const sim::Policy policy = sim::LoadPolicy(o->policy, params);
     const std::vector<sim::PostureDeg> cases = InitialConditions(o->initial, o->seed);
-    std::vector<sim::LandingReport> results(cases.size());
     const int threads = o->threads > 0
                             ? o->threads
                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     Progress progress("eval", static_cast<long>(cases.size()));
-    std::mutex mu;
     long done = 0;
-    auto work = [&](int w) {
-      for (size_t i = static_cast<size_t>(w); i < cases.size(); i += static_cast<size_t>(threads)) {
-        const uint64_t case_seed = sim::EpisodeSeed(o->seed, static_cast<int>(i));
-        results[i] = sim::FlyClosedLoop(CaseParams(params, *o, case_seed),
-                                        {cases[i].psi_deg, cases[i].theta_deg, case_seed}, policy)
-                         .landing;
-        std::lock_guard<std::mutex> lock(mu);
-        progress.Update(++done);
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int w = 1; w < threads; ++w) pool.emplace_back(work, w);
-    work(0);
-    for (auto& t : pool) t.join();
+    const std::vector<sim::LandingReport> results = sim::FlyCases(
+        cases, o->seed, policy,
+        [&](uint64_t case_seed) { return CaseParams(params, *o, case_seed); }, threads,
+        [&]() { progress.Update(++done); });
     progress.Finish();
     std::vector<double> tilts;
     int on_feet = 0;

@@ -9,10 +9,12 @@
 
 #include "felis/fw/qtable.hpp"
 #include "felis/sim/closed_loop.hpp"
+#include "felis/sim/evaluation.hpp"
 #include "felis/sim/open_loop.hpp"
 #include "felis/sim/posture.hpp"
 #include "felis/sim/robot_model.hpp"
 #include "felis/sim/sarsa.hpp"
+#include "landing_json.hpp"
 #include "progress.hpp"
 
 namespace felis::tools {
@@ -40,17 +42,6 @@ const char* LinkName(sim::Link link) {
       return "rear";
   }
   return "?";
-}
-
-json LandingJson(const sim::LandingReport& r) {
-  return {{"landed", r.landed},
-          {"on_feet", r.on_feet},
-          {"fall_time_s", r.fall_time_s},
-          {"psi_deg", r.psi_deg},
-          {"theta_deg", r.theta_deg},
-          {"tilt_deg", r.tilt_deg},
-          {"first_contact", r.first_contact_box},
-          {"angmom_drift", r.angmom_drift_kg_m2_s}};
 }
 
 // Appends one frame (box poses) and one plot sample of the plant's own posture.
@@ -143,20 +134,9 @@ json RecordLearnedFlight(const sim::RobotParams& params, const sim::DropSetup& s
   return j;
 }
 
-namespace {
-// The same grid, in the same order, as `felis eval --initial grid` (cmd_eval.cpp).
-std::vector<sim::PostureDeg> GridCases() {
-  std::vector<sim::PostureDeg> cases;
-  for (double psi : {180.0, 135.0, 90.0, 45.0, -45.0, -90.0, -135.0}) {
-    for (double theta : {0.0, 15.0, -15.0}) cases.push_back({psi, theta});
-  }
-  return cases;
-}
-}  // namespace
-
 json GridJson() {
   json out = json::array();
-  for (const sim::PostureDeg& c : GridCases()) {
+  for (const sim::PostureDeg& c : sim::TableTwoGrid()) {
     out.push_back({{"psi0_deg", c.psi_deg}, {"theta0_deg", c.theta_deg}});
   }
   return out;
@@ -164,25 +144,13 @@ json GridJson() {
 
 json BuildGridJson(const sim::RobotParams& params, const sim::Policy& policy,
                    const std::string& name, int threads) {
-  const std::vector<sim::PostureDeg> cases = GridCases();
-  std::vector<sim::LandingReport> results(cases.size());
+  const std::vector<sim::PostureDeg> cases = sim::TableTwoGrid();
   Progress progress("Table II, " + name, static_cast<long>(cases.size()));
-  std::mutex mu;
   long done = 0;
-  auto work = [&](int w) {
-    for (size_t i = static_cast<size_t>(w); i < cases.size(); i += static_cast<size_t>(threads)) {
-      const uint64_t case_seed = sim::EpisodeSeed(1, static_cast<int>(i));
-      results[i] =
-          sim::FlyClosedLoop(params, {cases[i].psi_deg, cases[i].theta_deg, case_seed}, policy)
-              .landing;
-      std::lock_guard<std::mutex> lock(mu);
-      progress.Update(++done);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 1; w < threads; ++w) pool.emplace_back(work, w);
-  work(0);
-  for (auto& t : pool) t.join();
+  // Seed 1 and the nominal robot: the same cases `felis eval --initial grid` flies.
+  const std::vector<sim::LandingReport> results = sim::FlyCases(
+      cases, 1, policy, [&](uint64_t) { return params; }, threads,
+      [&]() { progress.Update(++done); });
   progress.Finish();
   json out = {{"name", name}, {"available", true}, {"origin", policy.origin}};
   int on_feet = 0;

@@ -125,7 +125,7 @@ function renderFig7() {
       { name: 'theta', x: t, y: le.theta_deg, color: '#1e9e5a', width: 2.5 },
       { name: 'psi (firmware)', x: t, y: unwrapDeg(le.est_psi_deg, psi[0]), color: '#e08bd9', dash: [6, 4] },
       { name: 'theta (firmware)', x: t, y: le.est_theta_deg, color: '#8fd19e', dash: [6, 4] },
-      { name: 'psi unlearned', x: un.t_s, y: unwrapDeg(un.psi_deg, psi[0]), color: '#a0522d', width: 1.5 },
+      { name: 'psi unlearned', x: un.t_s, y: unwrapDeg(un.psi_deg, psi[0]), color: '#a0522d', width: 2 },
     ],
     markers: L.landed ? [
       { x: tLand, y: psiLand, label: `landing psi ${L.psi_deg.toFixed(2)}°${plotted}`, dy: psiLand > L.theta_deg ? -12 : 12 },

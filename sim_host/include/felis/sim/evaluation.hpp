@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: MIT
+// Flying a policy from many initial conditions (felis eval, the demo's Table II): the firmware
+// controller in the plant, one case per worker at a time, results in case order.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "felis/sim/closed_loop.hpp"
+#include "felis/sim/posture.hpp"
+
+namespace felis::sim {
+
+// The paper's Table II-like grid: roll 180, 135, 90, 45, -45, -90, -135 deg, each at pitch 0,
+// +15 and -15 deg, in that order.
+std::vector<PostureDeg> TableTwoGrid();
+
+// The robot for case seed s (noise, randomization); identity by default.
+using CaseRobot = std::function<RobotParams(uint64_t case_seed)>;
+
+// Case i flies with seed EpisodeSeed(seed, i) on `threads` threads; on_case_done runs
+// serialized after each case (progress).
+std::vector<LandingReport> FlyCases(const std::vector<PostureDeg>& cases, uint64_t seed,
+                                    const Policy& policy, const CaseRobot& robot, int threads,
+                                    const std::function<void()>& on_case_done = {});
+
+}  // namespace felis::sim

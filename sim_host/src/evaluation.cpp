@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: MIT
+#include "felis/sim/evaluation.hpp"
+
+#include <algorithm>
+#include <mutex>
+#include <thread>
+
+#include "felis/sim/sarsa.hpp"
+
+namespace felis::sim {
+
+std::vector<PostureDeg> TableTwoGrid() {
+  std::vector<PostureDeg> cases;
+  for (double psi : {180.0, 135.0, 90.0, 45.0, -45.0, -90.0, -135.0}) {
+    for (double theta : {0.0, 15.0, -15.0}) cases.push_back({psi, theta});
+  }
+  return cases;
+}
+
+std::vector<LandingReport> FlyCases(const std::vector<PostureDeg>& cases, uint64_t seed,
+                                    const Policy& policy, const CaseRobot& robot, int threads,
+                                    const std::function<void()>& on_case_done) {
+  std::vector<LandingReport> results(cases.size());
+  const size_t workers = static_cast<size_t>(std::max(1, threads));
+  std::mutex mu;
+  auto work = [&](size_t w) {
+    for (size_t i = w; i < cases.size(); i += workers) {
+      const uint64_t case_seed = EpisodeSeed(seed, static_cast<int>(i));
+      results[i] =
+          FlyClosedLoop(robot(case_seed), {cases[i].psi_deg, cases[i].theta_deg, case_seed}, policy)
+              .landing;
+      if (on_case_done) {
+        std::lock_guard<std::mutex> lock(mu);
+        on_case_done();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (size_t w = 1; w < workers; ++w) pool.emplace_back(work, w);
+  work(0);
+  for (auto& t : pool) t.join();
+  return results;
+}
+
+}  // namespace felis::sim
