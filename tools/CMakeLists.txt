@@ -10,12 +10,13 @@ add_executable(felis
   felis/cmd_train.cpp
   felis/cmd_eval.cpp
   felis/cmd_plan.cpp
+  felis/cmd_plant.cpp
   felis/checkpoint.cpp
   felis/progress.cpp
   felis/cmd_demo.cpp
   felis/demo_data.cpp
   felis/demo_serve.cpp)
-target_link_libraries(felis PRIVATE felis_sim CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(felis PRIVATE felis_sim felis_hal_socketcan CLI11::CLI11 nlohmann_json::nlohmann_json
                       felis_warnings)
 # felis demo inlines the page template and the npm packages from here (npm ci in tools/report).
 target_compile_definitions(felis PRIVATE FELIS_REPORT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/report")

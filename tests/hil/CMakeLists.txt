@@ -10,6 +10,16 @@ foreach(t hil_socketcan_test hil_lockstep_test)
   target_link_libraries(${t} PRIVATE felis_hal_socketcan felis_warnings)
 endforeach()
 add_dependencies(hil_lockstep_test felis-fw)  # found next to the test binary (or /aux in the VM)
+# The lockstep HIL fall: felis plant + felis-fw over vcan0 against the in-process felis drop.
+add_executable(hil_fall_test hil_fall_test.cpp peer.cpp)
+target_include_directories(hil_fall_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hil_fall_test PRIVATE felis_hal_socketcan felis_warnings)
+add_dependencies(hil_fall_test felis felis-fw)
+# run_vcan.sh copies each --aux file to /aux under its own name: the data files get theirs here.
+set(hil_aux_dir ${CMAKE_CURRENT_BINARY_DIR}/aux)
+file(MAKE_DIRECTORY ${hil_aux_dir})
+configure_file(${PROJECT_SOURCE_DIR}/config/robot.json ${hil_aux_dir}/robot.json COPYONLY)
+configure_file(${PROJECT_SOURCE_DIR}/config/policies/paper.qtab ${hil_aux_dir}/paper.qtab COPYONLY)
 
 add_executable(qemu_exit qemu_exit.c)
 target_link_libraries(qemu_exit PRIVATE felis_warnings)
@@ -18,7 +28,10 @@ set(hil_dir ${CMAKE_CURRENT_BINARY_DIR}/vcan)
 add_test(NAME hil_vcan
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan.sh --work ${hil_dir}
                  --qemu-exit $<TARGET_FILE:qemu_exit> --aux $<TARGET_FILE:felis-fw>
-                 -- $<TARGET_FILE:hil_socketcan_test> $<TARGET_FILE:hil_lockstep_test>)
+                 --aux $<TARGET_FILE:felis> --aux ${hil_aux_dir}/robot.json
+                 --aux ${hil_aux_dir}/paper.qtab
+                 -- $<TARGET_FILE:hil_socketcan_test> $<TARGET_FILE:hil_lockstep_test>
+                    $<TARGET_FILE:hil_fall_test>)
 set_tests_properties(hil_vcan PROPERTIES LABELS hil TIMEOUT 240
                      ENVIRONMENT "FELIS_DBC=${PROJECT_SOURCE_DIR}/dbc/felis.dbc")
 

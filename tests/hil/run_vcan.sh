@@ -108,7 +108,8 @@ done
 grep -q '^vcan.ko$' "$IR/lib/modules/load.order" || fail "vcan module not found for $KVER"
 copy_with_libs() {  # binary + its shared libraries + ld-linux at the same absolute paths
   cp "$1" "$IR/$2"
-  ldd "$1" 2>/dev/null | grep -oE '/[^ ]+' | while read -r lib; do
+  # A data file (robot.json, a policy) has no libraries: ldd and grep fail, that is fine.
+  { ldd "$1" 2>/dev/null || true; } | { grep -oE '/[^ ]+' || true; } | while read -r lib; do
     mkdir -p "$IR$(dirname "$lib")"; cp -L "$lib" "$IR$lib"
   done
 }

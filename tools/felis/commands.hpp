@@ -20,5 +20,6 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common);
 Runner AddEvalCommand(CLI::App& app, const CommonOptions& common);
 Runner AddDemoCommand(CLI::App& app, const CommonOptions& common);
 Runner AddPlanCommand(CLI::App& app, const CommonOptions& common);
+Runner AddPlantCommand(CLI::App& app, const CommonOptions& common);
 
 }  // namespace felis::tools

@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   add(plan, felis::tools::AddPlanCommand(*plan, common));
   CLI::App* demo = app.add_subcommand("demo", "fly, evaluate and write the report page");
   add(demo, felis::tools::AddDemoCommand(*demo, common));
+  CLI::App* plant = app.add_subcommand("plant", "the plant as the robot's servos + IMU on CAN");
+  add(plant, felis::tools::AddPlantCommand(*plant, common));
   CLI::App* params =
       app.add_subcommand("params", "print the robot parameter schema or check a file");
   add(params, felis::tools::AddParamsCommand(*params, common));

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 
+#include "felis/can/messages.hpp"
 #include "felis/can/mit.hpp"
 #include "felis/fw/io.hpp"
 
@@ -29,5 +30,10 @@ double VelocityFromCommand(const can::MitCommand& decoded);
 // bus: ToMitCommand -> EncodeMitCommand -> DecodeMitCommand -> VelocityFromCommand.
 double CommandViaBus(const can::MotorConfig& motor, const fw::ServoCommand& cmd,
                      int32_t kd_velocity_unm_s_per_rad);
+
+// An IMU count as an IMU frame can carry it: -32768 is the frame's "invalid" marker
+// (can::kImuInvalidRaw, rejected by the decoder), so a real sensor clips at -32767. The plant's
+// saturated samples (an impact) must be clipped the same way in both loops.
+constexpr int16_t ImuRawViaBus(int16_t raw) { return raw == can::kImuInvalidRaw ? -32767 : raw; }
 
 }  // namespace felis::hal::socketcan
