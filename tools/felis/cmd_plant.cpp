@@ -13,6 +13,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "landing_json.hpp"
 #include "felis/can/decoder.hpp"
 #include "felis/can/ids.hpp"
 #include "felis/hal/socketcan/board.hpp"
@@ -158,18 +159,10 @@ Runner AddPlantCommand(CLI::App& app, const CommonOptions& common) {
     if (!o->lockstep) throw std::runtime_error("plant: only --lockstep is implemented so far");
     const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
     const sim::LandingReport r = RunLockstep(params, *o);
-    nlohmann::json j = {{"landed", r.landed},
-                        {"on_feet", r.on_feet},
-                        {"fall_time_s", r.fall_time_s},
-                        {"psi_deg", r.psi_deg},
-                        {"theta_deg", r.theta_deg},
-                        {"tilt_deg", r.tilt_deg},
-                        {"first_contact", r.first_contact_box},
-                        {"angmom_drift", r.angmom_drift_kg_m2_s},
-                        {"peak_body_angmom", r.peak_body_angmom_kg_m2_s},
-                        {"psi0_deg", o->psi0_deg},
-                        {"theta0_deg", o->theta0_deg},
-                        {"seed", o->seed}};
+    nlohmann::json j = LandingJson(r);  // the same object `felis drop --json` prints
+    j["psi0_deg"] = o->psi0_deg;
+    j["theta0_deg"] = o->theta0_deg;
+    j["seed"] = o->seed;
     std::printf("%s\n", j.dump().c_str());
     return r.landed ? 0 : 2;
   };
