@@ -10,13 +10,11 @@
 
 namespace felis::sim {
 
-Flight FlyClosedLoop(const RobotParams& params, const DropSetup& setup, const fw::QTable& table,
-                     const uint8_t* table_bytes, size_t table_size, const FlightObserver& observer,
-                     fw::ActionSelector* selector) {
-  (void)table;
+Flight FlyClosedLoop(const RobotParams& params, const DropSetup& setup, const Policy& policy,
+                     const FlightObserver& observer, fw::ActionSelector* selector) {
   fw::Controller controller(fw::DefaultControllerConfig());
   controller.SetActionSelector(selector);
-  const fw::QTableError err = controller.Start(table_bytes, table_size);
+  const fw::QTableError err = controller.Start(policy.bytes.data(), policy.bytes.size());
   if (err != fw::QTableError::kOk) {
     throw std::runtime_error(std::string("controller refused the table: ") + QTableErrorName(err));
   }

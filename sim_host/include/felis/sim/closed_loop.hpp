@@ -33,13 +33,7 @@ using FlightObserver = std::function<void(const Plant&, const fw::TickOutputs&)>
 // Flies one drop with fw::DefaultControllerConfig() (the robot's generated constants). A
 // selector (training only) replaces the table's argmax. Throws std::runtime_error if the
 // controller refuses the table.
-Flight FlyClosedLoop(const RobotParams& params, const DropSetup& setup, const fw::QTable& table,
-                     const uint8_t* table_bytes, size_t table_size,
+Flight FlyClosedLoop(const RobotParams& params, const DropSetup& setup, const Policy& policy,
                      const FlightObserver& observer = {}, fw::ActionSelector* selector = nullptr);
-inline Flight FlyClosedLoop(const RobotParams& params, const DropSetup& setup, const Policy& p,
-                            const FlightObserver& observer = {},
-                            fw::ActionSelector* selector = nullptr) {
-  return FlyClosedLoop(params, setup, p.table, p.bytes.data(), p.bytes.size(), observer, selector);
-}
 
 }  // namespace felis::sim
