@@ -9,29 +9,11 @@
 #include "felis/can/decoder.hpp"
 #include "felis/can/messages.hpp"
 #include "felis/can/scaling.hpp"
+#include "frame_bytes.hpp"
 
 namespace felis::can {
 namespace {
 
-using Bytes = std::array<uint8_t, 8>;
-
-Bytes DataOf(const Frame& f) {
-  Bytes b{};
-  for (int i = 0; i < 8; ++i) {
-    b[i] = f.data[i];
-  }
-  return b;
-}
-
-Frame FrameOf(uint32_t id, uint8_t dlc, Bytes b) {
-  Frame f;
-  f.id = id;
-  f.dlc = dlc;
-  for (int i = 0; i < 8; ++i) {
-    f.data[i] = b[i];
-  }
-  return f;
-}
 
 TEST(Scaling, EndsMidAndSaturation) {
   const Range r{-1000, 1000};

@@ -8,29 +8,11 @@
 #include <cstdint>
 
 #include "felis/can/mit.hpp"
+#include "frame_bytes.hpp"
 
 namespace felis::can {
 namespace {
 
-using Bytes = std::array<uint8_t, 8>;
-
-Bytes DataOf(const Frame& f) {
-  Bytes b{};
-  for (int i = 0; i < 8; ++i) {
-    b[i] = f.data[i];
-  }
-  return b;
-}
-
-Frame FrameOf(uint32_t id, uint8_t dlc, Bytes b) {
-  Frame f;
-  f.id = id;
-  f.dlc = dlc;
-  for (int i = 0; i < 8; ++i) {
-    f.data[i] = b[i];
-  }
-  return f;
-}
 
 const MotorConfig kServo1 = DefaultServoConfig(1);
 const MotorConfig kServo2 = DefaultServoConfig(2);
