@@ -46,6 +46,16 @@ btQuaternion ToBtQuat(const Eigen::Matrix3d& m) {
   return q;
 }
 
+// The 8 corners of a box, in its link's geometric frame.
+std::array<Eigen::Vector3d, 8> BoxCorners(const BoxPart& box) {
+  std::array<Eigen::Vector3d, 8> corners;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d sign(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1);
+    corners[c] = box.centre_m + sign.cwiseProduct(box.half_extents_m);
+  }
+  return corners;
+}
+
 // Bullet link index of a model link: the front body is the base (-1).
 int BulletIndex(Link link) {
   return static_cast<int>(link) - 1;
@@ -134,10 +144,8 @@ Plant::Plant(const RobotParams& params, const DropSetup& setup)
       origin_in_front[1] + model_.joints[1].pivot_in_parent_m - model_.joints[1].pivot_in_child_m;
   double lowest_z = std::numeric_limits<double>::infinity();
   for (const BoxPart& box : model_.boxes) {
-    for (int c = 0; c < 8; ++c) {
-      const Eigen::Vector3d corner(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1);
-      const Eigen::Vector3d p = r0 * (origin_in_front[static_cast<int>(box.link)] + box.centre_m +
-                                      corner.cwiseProduct(box.half_extents_m));
+    for (const Eigen::Vector3d& corner : BoxCorners(box)) {
+      const Eigen::Vector3d p = r0 * (origin_in_front[static_cast<int>(box.link)] + corner);
       lowest_z = std::min(lowest_z, p.z());
     }
   }
@@ -307,10 +315,8 @@ void Plant::DetectContact() {
   for (const BoxPart& box : model_.boxes) {
     const int l = static_cast<int>(box.link);
     const Eigen::Matrix3d pt = model_.links[l].principal_to_geom.transpose();
-    for (int c = 0; c < 8; ++c) {
-      const Eigen::Vector3d corner(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1);
-      const Eigen::Vector3d local =
-          pt * (box.centre_m + corner.cwiseProduct(box.half_extents_m) - model_.links[l].com_m);
+    for (const Eigen::Vector3d& corner : BoxCorners(box)) {
+      const Eigen::Vector3d local = pt * (corner - model_.links[l].com_m);
       const double z = mb.localPosToWorld(l - 1, BtVec(local)).z();
       if (z < lowest) {
         lowest = z;
