@@ -9,6 +9,7 @@ add_executable(felis
   felis/cmd_params.cpp
   felis/cmd_train.cpp
   felis/cmd_eval.cpp
+  felis/initial_conditions.cpp
   felis/cmd_plan.cpp
   felis/cmd_plant.cpp
   felis/checkpoint.cpp

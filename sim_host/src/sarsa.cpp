@@ -2,6 +2,8 @@
 #include "felis/sim/sarsa.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace felis::sim {
 
@@ -20,22 +22,36 @@ uint16_t QFunction::Greedy(uint32_t s) const {
   return best;
 }
 
-QFunction MakeQFunction(const fw::StateSpace& space, int num_actions, double q_init) {
+QFunction MakeQFunction(const fw::StateSpace& space, int num_actions, double q_init,
+                        int prior_action) {
   QFunction f;
   f.space = space;
   f.num_states = fw::NumStates(space);
   f.num_actions = static_cast<uint16_t>(num_actions);
   f.q.assign(size_t{f.num_states} * f.num_actions, q_init);
+  if (prior_action >= num_actions) {
+    throw std::invalid_argument("prior action " + std::to_string(prior_action) + " of " +
+                                std::to_string(num_actions));
+  }
+  if (prior_action >= 0) {
+    for (uint32_t s = 0; s < f.num_states; ++s) f.at(s, static_cast<uint16_t>(prior_action)) += kPriorBonus;
+  }
   return f;
 }
 
 void SarsaUpdate(const SarsaConfig& cfg, const std::vector<Step>& steps, double reward,
                  QFunction* q) {
+  if (steps.empty()) return;
+  // G_T-1 = R;  G_t = gamma * ((1 - lambda) * Q(s_t+1, a_t+1) + lambda * G_t+1).
+  std::vector<double> target(steps.size());
+  target.back() = reward;
+  for (size_t t = steps.size() - 1; t-- > 0;) {
+    const double next_q = q->at(steps[t + 1].state, steps[t + 1].action);
+    target[t] = cfg.gamma * ((1.0 - cfg.lambda) * next_q + cfg.lambda * target[t + 1]);
+  }
   for (size_t t = 0; t < steps.size(); ++t) {
     double& v = q->at(steps[t].state, steps[t].action);
-    const double target =
-        t + 1 < steps.size() ? cfg.gamma * q->at(steps[t + 1].state, steps[t + 1].action) : reward;
-    v += cfg.alpha * (target - v);
+    v += cfg.alpha * (target[t] - v);
   }
 }
 

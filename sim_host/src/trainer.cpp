@@ -36,7 +36,7 @@ Trainer::Trainer(const RobotParams& params, const SarsaConfig& cfg, const fw::St
                  InitialSampler sampler, ParamsSampler params_sampler)
     : params_(params),
       cfg_(cfg),
-      q_(MakeQFunction(space, params.ActionCount(), cfg.q_init)),
+      q_(MakeQFunction(space, params.ActionCount(), cfg.q_init, cfg.prior_action)),
       sampler_(std::move(sampler)),
       params_sampler_(std::move(params_sampler)),
       shape_(PolicyFromBytes(ExportPolicy(space, q_.q, params.controller), "training table",

@@ -117,5 +117,34 @@ TEST(Sarsa, UpdateIsTheSarsaRule) {
   EXPECT_DOUBLE_EQ(q.at(7, 3), 0.4 + 0.5 * (1.0 - 0.4));  // terminal: the landing reward
 }
 
+TEST(Sarsa, LambdaReturnMixesBootstrapAndLandingReward) {
+  SarsaConfig c;
+  c.alpha = 1.0;
+  c.gamma = 0.9;
+  c.lambda = 0.5;
+  QFunction q = MakeQFunction(fw::PaperStateSpace(), 25);
+  q.at(7, 3) = 0.4;
+  q.at(9, 2) = 0.2;
+  SarsaUpdate(c, {{5, 1}, {7, 3}, {9, 2}}, 1.0, &q);
+  // Backwards by hand: G2 = 1; G1 = 0.9 (0.5 * 0.2 + 0.5 * 1) = 0.54;
+  // G0 = 0.9 (0.5 * 0.4 + 0.5 * 0.54) = 0.423 (Q values from before the episode).
+  EXPECT_DOUBLE_EQ(q.at(9, 2), 1.0);
+  EXPECT_DOUBLE_EQ(q.at(7, 3), 0.9 * (0.5 * 0.2 + 0.5 * 1.0));
+  EXPECT_DOUBLE_EQ(q.at(5, 1), 0.9 * (0.5 * 0.4 + 0.5 * (0.9 * (0.5 * 0.2 + 0.5 * 1.0))));
+  c.lambda = 1.0;  // Monte Carlo: every decision takes the discounted landing reward
+  SarsaUpdate(c, {{11, 0}, {12, 0}}, 1.0, &q);
+  EXPECT_DOUBLE_EQ(q.at(11, 0), 0.9);
+}
+
+TEST(Sarsa, PriorActionIsTheGreedyChoiceOfUnvisitedStates) {
+  const QFunction q = MakeQFunction(fw::PaperStateSpace(), 25, 1.4, 12);
+  for (uint32_t s : {0u, 500u, q.num_states - 1}) {
+    EXPECT_EQ(q.Greedy(s), 12);
+    EXPECT_DOUBLE_EQ(q.at(s, 0), 1.4);
+  }
+  EXPECT_EQ(MakeQFunction(fw::PaperStateSpace(), 25, 1.4).Greedy(3), 0);  // no prior: lowest index
+  EXPECT_THROW(MakeQFunction(fw::PaperStateSpace(), 25, 0.0, 25), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace felis::sim

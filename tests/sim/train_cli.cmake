@@ -57,3 +57,27 @@ if(rc EQUAL 0 OR NOT err MATCHES "refused policy table")
 endif()
 run(${FELIS} drop --policy paper --json)
 run(${FELIS} eval --policy paper --initial random:4 --json)
+execute_process(COMMAND ${FELIS} train --prior-action 25 --episodes 1 --out ${WORK}/p RESULT_VARIABLE rc
+                ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "--prior-action: 25")
+  message(FATAL_ERROR "--prior-action out of range: ${rc} ${err}")
+endif()
+# eval --bound: each case gets its physical bound; from upside down the search finds a landing
+# within a few degrees (DESIGN.md section 6 measured 0.3 deg in an independent MuJoCo model).
+file(WRITE ${WORK}/upside_down.txt "# psi_deg,theta_deg\n180,0\n")
+execute_process(COMMAND ${FELIS} eval --policy paper --initial ${WORK}/upside_down.txt --bound --json
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "eval --bound: ${rc} ${err}")
+endif()
+string(JSON bound GET "${out}" cases 0 bound_tilt_deg)
+string(JSON tilt GET "${out}" cases 0 tilt_deg)
+string(JSON gap GET "${out}" summary median_gap_deg)
+if(bound GREATER 5.0)
+  message(FATAL_ERROR "bound from (180, 0) is ${bound} deg, expected < 5")
+endif()
+execute_process(COMMAND python3 -c "import sys; t,b,g=map(float,sys.argv[1:]); sys.exit(0 if abs((t-b)-g)<1e-9 else 1)"
+                ${tilt} ${bound} ${gap} RESULT_VARIABLE same)
+if(NOT same EQUAL 0)
+  message(FATAL_ERROR "median_gap_deg ${gap} is not tilt ${tilt} - bound ${bound}")
+endif()

@@ -53,10 +53,15 @@ std::string LearningCsv(const std::vector<felis::sim::EpisodeResult>& history) {
 
 namespace {
 
-nlohmann::json ConfigJson(const std::string& mode, const felis::sim::SarsaConfig& c) {
-  return {{"mode", mode},
+nlohmann::json ConfigJson(const CheckpointMeta& meta) {
+  const felis::sim::SarsaConfig& c = meta.cfg;
+  return {{"mode", meta.mode},
+          {"sensor_noise", meta.sensor_noise},
+          {"prior_action", c.prior_action},
           {"alpha", c.alpha},
           {"gamma", c.gamma},
+          {"lambda", c.lambda},
+          {"q_init", c.q_init},
           {"epsilon_start", c.epsilon_start},
           {"epsilon_end", c.epsilon_end},
           {"episodes", c.episodes},
@@ -75,7 +80,7 @@ void SaveCheckpoint(const std::string& dir, const CheckpointMeta& meta,
       felis::fw::Crc32(reinterpret_cast<const uint8_t*>(table.data()), table.size());
   WriteFileAtomic(dir + "/learning.csv", LearningCsv(history));
   WriteFileAtomic(dir + "/q.f64", table);
-  nlohmann::json j = ConfigJson(meta.mode, meta.cfg);
+  nlohmann::json j = ConfigJson(meta);
   j["episodes_done"] = meta.episodes_done;
   j["num_states"] = q.num_states;
   j["num_actions"] = q.num_actions;
@@ -98,12 +103,15 @@ CheckpointMeta LoadCheckpoint(const std::string& dir, felis::sim::QFunction* q,
     m.mode = j.at("mode").get<std::string>();
     m.cfg.alpha = j.at("alpha").get<double>();
     m.cfg.gamma = j.at("gamma").get<double>();
+    m.cfg.lambda = j.at("lambda").get<double>();
     m.cfg.epsilon_start = j.at("epsilon_start").get<double>();
     m.cfg.epsilon_end = j.at("epsilon_end").get<double>();
     m.cfg.episodes = j.at("episodes").get<int>();
     m.cfg.batch = j.at("batch").get<int>();
     m.cfg.seed = j.at("seed").get<uint64_t>();
-    m.cfg.q_init = j.value("q_init", 0.0);
+    m.cfg.q_init = j.at("q_init").get<double>();
+    m.cfg.prior_action = j.at("prior_action").get<int>();
+    m.sensor_noise = j.at("sensor_noise").get<bool>();
     m.episodes_done = j.at("episodes_done").get<int>();
     if (j.at("num_states").get<uint32_t>() != q->num_states ||
         j.at("num_actions").get<uint32_t>() != q->num_actions) {

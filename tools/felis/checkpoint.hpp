@@ -15,6 +15,7 @@ namespace felis::tools {
 struct CheckpointMeta {
   std::string mode;
   felis::sim::SarsaConfig cfg;
+  bool sensor_noise = true;  // the episodes' IMU noise and bias (felis train --noise)
   int episodes_done = 0;
 };
 

@@ -30,6 +30,8 @@ struct TrainOptions {
   std::string out_dir = "out/train-paper";
   std::string resume_dir;
   double checkpoint_s = 10.0;
+  std::string noise = "auto";
+  std::string prior_action = "centre";
   sim::SarsaConfig cfg;
 };
 
@@ -41,6 +43,23 @@ void EnsureDirectory(const std::string& dir) {
     throw std::runtime_error(dir + ": cannot create directory");
   }
   if (::access(dir.c_str(), W_OK) != 0) throw std::runtime_error(dir + ": not writable");
+}
+
+int ParsePriorAction(const std::string& text, int num_actions) {
+  if (text == "centre") return num_actions / 2;
+  if (text == "none") return -1;
+  size_t used = 0;
+  int a = -1;
+  try {
+    a = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || a < 0 || a >= num_actions) {
+    throw std::runtime_error("--prior-action: " + text + " is not centre, none or an action 0.." +
+                             std::to_string(num_actions - 1));
+  }
+  return a;
 }
 
 }  // namespace
@@ -70,6 +89,10 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
   app.add_option("--gamma", o->cfg.gamma, "discount per policy period")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--lambda", o->cfg.lambda,
+                 "eligibility-trace decay of Sarsa(lambda): 0 one-step, 1 Monte Carlo")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--epsilon-start", o->cfg.epsilon_start, "exploration at the first episode")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
@@ -79,6 +102,15 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
   app.add_option("--q-init", o->cfg.q_init, "initial Q value (above the best reward: optimistic)")
       ->capture_default_str()
       ->check(CLI::Range(-10.0, 10.0));
+  app.add_option("--noise", o->noise,
+                 "IMU noise and bias in the episodes: on, off, or auto (paper: off, as in the "
+                 "paper's simulator; extended: on)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "on", "off"}));
+  app.add_option("--prior-action", o->prior_action,
+                 "action that unvisited states command: an index 0..24, centre (both servos "
+                 "at 0 deg) or none (index 0, the firmware's tie-break)")
+      ->capture_default_str();
   app.add_option("--batch", o->cfg.batch,
                  "episodes per round (the result depends on it, not on "
                  "--threads)")
@@ -94,18 +126,21 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
     cfg.seed = o->seed;
     if (o->episodes > 0) cfg.episodes = o->episodes;
     const bool extended = o->mode == "extended";
+    cfg.prior_action = ParsePriorAction(o->prior_action, params.ActionCount());
+    const bool noise = o->noise == "auto" ? extended : o->noise == "on";
     const fw::StateSpace space = extended ? sim::ExtendedStateSpace() : fw::PaperStateSpace();
     sim::InitialSampler sampler = [](uint64_t) { return sim::PostureDeg{180.0, 0.0}; };
-    sim::ParamsSampler params_sampler;
-    if (extended) {
-      sampler = [](uint64_t seed) { return sim::RandomOrientation(seed); };
-      params_sampler = [](const sim::RobotParams& p, uint64_t seed) {
-        return sim::RandomizeParams(p, 10.0, seed);
+    if (extended) sampler = [](uint64_t seed) { return sim::RandomOrientation(seed); };
+    auto make_params_sampler = [extended](bool with_noise) -> sim::ParamsSampler {
+      return [extended, with_noise](const sim::RobotParams& p, uint64_t seed) {
+        sim::RobotParams r = extended ? sim::RandomizeParams(p, 10.0, seed) : p;
+        return with_noise ? r : sim::WithoutSensorNoise(r);
       };
-    }
+    };
     std::string dir = o->out_dir;
     if (extended && dir == "out/train-paper") dir = "out/train-extended";
-    sim::Trainer trainer(params, cfg, space, sampler, params_sampler);
+    sim::Trainer trainer(params, cfg, space, sampler, make_params_sampler(noise));
+    bool run_noise = noise;
     if (!o->resume_dir.empty()) {
       dir = o->resume_dir;
       sim::QFunction q = trainer.q();
@@ -114,7 +149,8 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
       if (meta.mode != o->mode) {
         throw std::runtime_error(dir + ": checkpoint is of mode " + meta.mode);
       }
-      trainer = sim::Trainer(params, meta.cfg, space, sampler, params_sampler);
+      run_noise = meta.sensor_noise;
+      trainer = sim::Trainer(params, meta.cfg, space, sampler, make_params_sampler(run_noise));
       trainer.Restore(std::move(q), std::move(history));
       std::fprintf(stderr, "resuming %s at episode %d of %d\n", dir.c_str(), meta.episodes_done,
                    meta.cfg.episodes);
@@ -125,7 +161,7 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
-    const CheckpointMeta meta{o->mode, trainer.config(), 0};
+    const CheckpointMeta meta{o->mode, trainer.config(), run_noise, 0};
     auto save = [&]() {
       CheckpointMeta m = meta;
       m.episodes_done = trainer.episodes_done();

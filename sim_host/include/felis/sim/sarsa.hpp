@@ -23,9 +23,12 @@ namespace felis::sim {
 struct SarsaConfig {
   double alpha = 0.1;          // step size
   double gamma = 0.98;         // discount per policy period (0.1 s)
+  double lambda = 0.0;         // eligibility-trace decay: 0 is one-step Sarsa, 1 Monte Carlo
   double epsilon_start = 0.3;  // exploration, decaying linearly...
   double epsilon_end = 0.02;   // ...to this at the last episode
   double q_init = 0.0;         // initial value of every entry (optimism explores)
+  int prior_action = -1;       // if >= 0: starts kPriorBonus above q_init, so unvisited states
+                               // command it (the firmware breaks ties by the lowest index)
   int episodes = 6000;
   int batch = 4;  // episodes per round (see above)
   uint64_t seed = 1;
@@ -51,7 +54,14 @@ struct QFunction {
   uint16_t Greedy(uint32_t s) const;  // lowest index among ties, as the firmware
 };
 
-QFunction MakeQFunction(const fw::StateSpace& space, int num_actions, double q_init = 0.0);
+// Why a prior action: a table's unvisited states otherwise command action 0 (both servos at their
+// negative limit), so every change Sarsa tries early in a fall sends the rest of it through new
+// states that all bend the body hard. Preferring the centre action (body straight) makes a new
+// state mean "stop changing shape", and a change at one decision is judged on its own.
+constexpr double kPriorBonus = 1e-3;
+
+QFunction MakeQFunction(const fw::StateSpace& space, int num_actions, double q_init = 0.0,
+                        int prior_action = -1);
 
 // One (state, action) decision of an episode.
 struct Step {
@@ -59,7 +69,10 @@ struct Step {
   uint16_t action;
 };
 
-// Applies one episode's Sarsa updates in time order.
+// Applies one episode's updates: the offline lambda-return algorithm (Sutton & Barto, 2nd ed.,
+// sec. 12.1 and 12.7), equivalent to Sarsa(lambda) with updates deferred to the episode's end.
+// Every decision moves toward its lambda-return, computed backwards from the landing reward with
+// the table as it was before the episode; lambda = 0 is the one-step Sarsa target.
 void SarsaUpdate(const SarsaConfig& cfg, const std::vector<Step>& steps, double reward,
                  QFunction* q);
 
