@@ -39,14 +39,25 @@ QFunction MakeQFunction(const fw::StateSpace& space, int num_actions, double q_i
   return f;
 }
 
+namespace {
+
+double ExpectedValue(const QFunction& q, uint32_t s, double epsilon) {
+  double sum = 0.0;
+  for (uint16_t a = 0; a < q.num_actions; ++a) sum += q.at(s, a);
+  return (1.0 - epsilon) * q.at(s, q.Greedy(s)) + epsilon * sum / q.num_actions;
+}
+
+}  // namespace
+
 void SarsaUpdate(const SarsaConfig& cfg, const std::vector<Step>& steps, double reward,
-                 QFunction* q) {
+                 QFunction* q, double epsilon) {
   if (steps.empty()) return;
   // G_T-1 = R;  G_t = gamma * ((1 - lambda) * Q(s_t+1, a_t+1) + lambda * G_t+1).
   std::vector<double> target(steps.size());
   target.back() = reward;
   for (size_t t = steps.size() - 1; t-- > 0;) {
-    const double next_q = q->at(steps[t + 1].state, steps[t + 1].action);
+    const double next_q = cfg.expected ? ExpectedValue(*q, steps[t + 1].state, epsilon)
+                                       : q->at(steps[t + 1].state, steps[t + 1].action);
     target[t] = cfg.gamma * ((1.0 - cfg.lambda) * next_q + cfg.lambda * target[t + 1]);
   }
   for (size_t t = 0; t < steps.size(); ++t) {

@@ -75,7 +75,7 @@ void Trainer::RunRound(int threads) {
   work(0, workers);
   for (auto& t : pool) t.join();
   for (int i = 0; i < n; ++i) {  // episode order: independent of the thread count
-    SarsaUpdate(cfg_, steps[i], results[i].reward, &q_);
+    SarsaUpdate(cfg_, steps[i], results[i].reward, &q_, results[i].epsilon);
     history_.push_back(results[i]);
   }
 }

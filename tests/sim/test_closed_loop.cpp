@@ -136,6 +136,19 @@ TEST(Sarsa, LambdaReturnMixesBootstrapAndLandingReward) {
   EXPECT_DOUBLE_EQ(q.at(11, 0), 0.9);
 }
 
+TEST(Sarsa, ExpectedSarsaBootstrapsOnTheEpsilonGreedyMean) {
+  SarsaConfig c;
+  c.alpha = 1.0;
+  c.gamma = 1.0;
+  c.expected = true;
+  QFunction q = MakeQFunction(fw::PaperStateSpace(), 4);
+  q.at(7, 0) = 0.2;  // the action taken at s' (exploring)
+  q.at(7, 2) = 1.0;  // the greedy one
+  SarsaUpdate(c, {{5, 1}, {7, 0}}, 0.5, &q, 0.2);
+  // (1 - 0.2) * 1.0 + 0.2 * (0.2 + 0 + 1.0 + 0) / 4 = 0.86, not Q(s', a') = 0.2
+  EXPECT_DOUBLE_EQ(q.at(5, 1), 0.8 * 1.0 + 0.2 * 1.2 / 4);
+}
+
 TEST(Sarsa, PriorActionIsTheGreedyChoiceOfUnvisitedStates) {
   const QFunction q = MakeQFunction(fw::PaperStateSpace(), 25, 1.4, 12);
   for (uint32_t s : {0u, 500u, q.num_states - 1}) {

@@ -61,6 +61,7 @@ nlohmann::json ConfigJson(const CheckpointMeta& meta) {
           {"alpha", c.alpha},
           {"gamma", c.gamma},
           {"lambda", c.lambda},
+          {"expected", c.expected},
           {"q_init", c.q_init},
           {"epsilon_start", c.epsilon_start},
           {"epsilon_end", c.epsilon_end},
@@ -104,6 +105,7 @@ CheckpointMeta LoadCheckpoint(const std::string& dir, felis::sim::QFunction* q,
     m.cfg.alpha = j.at("alpha").get<double>();
     m.cfg.gamma = j.at("gamma").get<double>();
     m.cfg.lambda = j.at("lambda").get<double>();
+    m.cfg.expected = j.at("expected").get<bool>();
     m.cfg.epsilon_start = j.at("epsilon_start").get<double>();
     m.cfg.epsilon_end = j.at("epsilon_end").get<double>();
     m.cfg.episodes = j.at("episodes").get<int>();

@@ -93,6 +93,8 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
                  "eligibility-trace decay of Sarsa(lambda): 0 one-step, 1 Monte Carlo")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  app.add_flag("--expected", o->cfg.expected,
+               "Expected Sarsa: bootstrap on the epsilon-greedy mean of the next state's values");
   app.add_option("--epsilon-start", o->cfg.epsilon_start, "exploration at the first episode")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));

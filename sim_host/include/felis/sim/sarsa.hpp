@@ -24,6 +24,7 @@ struct SarsaConfig {
   double alpha = 0.1;          // step size
   double gamma = 0.98;         // discount per policy period (0.1 s)
   double lambda = 0.0;         // eligibility-trace decay: 0 is one-step Sarsa, 1 Monte Carlo
+  bool expected = false;       // Expected Sarsa: bootstrap on the policy's mean, not a' taken
   double epsilon_start = 0.3;  // exploration, decaying linearly...
   double epsilon_end = 0.02;   // ...to this at the last episode
   double q_init = 0.0;         // initial value of every entry (optimism explores)
@@ -73,8 +74,11 @@ struct Step {
 // sec. 12.1 and 12.7), equivalent to Sarsa(lambda) with updates deferred to the episode's end.
 // Every decision moves toward its lambda-return, computed backwards from the landing reward with
 // the table as it was before the episode; lambda = 0 is the one-step Sarsa target.
+// With cfg.expected, the bootstrap is Expected Sarsa's (S&B sec. 6.6): the epsilon-greedy mean
+// (1 - epsilon) max_a Q(s', a) + epsilon mean_a Q(s', a), so one exploratory action does not drag
+// down the value of the decision before it. epsilon: the episode's exploration.
 void SarsaUpdate(const SarsaConfig& cfg, const std::vector<Step>& steps, double reward,
-                 QFunction* q);
+                 QFunction* q, double epsilon = 0.0);
 
 double EpsilonAt(const SarsaConfig& cfg, int episode);
 
