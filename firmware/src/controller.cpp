@@ -99,25 +99,25 @@ void Controller::UpdatePhase(const AccelInfo& a) {
   }
 }
 
-void Controller::Policy(const Posture& p) {
-  state_index_ = StateIndex(table_.space, Features(p));
+void Controller::Policy() {
+  // = StateIndex(table_.space, Features(PostureFromQuat(attitude))), with the CORDIC stopped
+  // early when the bins allow (posture.hpp).
+  state_index_ = StateIndexFromQuat(table_.space, est_.attitude(), Features(Posture{}));
   action_ = ArgmaxAction(table_, state_index_);
   if (selector_ != nullptr) action_ = selector_->SelectAction(state_index_, action_);
   if (action_ >= table_.num_actions) action_ = 0;
   for (int i = 0; i < kNumServos; ++i) target_[i] = ActionTarget(table_, action_, i);
 }
 
-void Controller::SafeOutputs(TickOutputs* out) const {
-  out->servo_update = true;
+void Controller::SafeOutputs(ServoCommand cmd[kNumServos]) const {
   for (int i = 0; i < kNumServos; ++i) {
-    out->cmd[i].velocity_rad_s = Q16::FromRaw(0);
-    out->cmd[i].target = target_[i];
-    out->cmd[i].enabled = false;
+    cmd[i].velocity_rad_s = Q16::FromRaw(0);
+    cmd[i].target = target_[i];
+    cmd[i].enabled = false;
   }
 }
 
 TickOutputs Controller::Step(const TickInputs& in) {
-  TickOutputs out;
   if (!have_time_) {  // the staleness clocks start at the first tick (grace period)
     have_time_ = true;
     last_imu_us_ = in.now_us;
@@ -154,13 +154,18 @@ TickOutputs Controller::Step(const TickInputs& in) {
   }
   if ((flags_ & flags::kFaultMask) != 0) phase_ = Phase::kFault;
 
-  const Posture posture = PostureFromQuat(est_.attitude());
+  if (cfg_.posture_every_ticks != 0 && tick_ % cfg_.posture_every_ticks == 0) {
+    posture_ = PostureFromQuat(est_.attitude());  // telemetry only
+  }
+  bool servo_update = false;
+  ServoCommand safe[kNumServos];
+  const ServoCommand* cmd = cmd_;
   if (phase_ == Phase::kFault) {
-    SafeOutputs(&out);
+    SafeOutputs(safe);
+    cmd = safe;
+    servo_update = true;
   } else {
-    if (phase_ == Phase::kFalling && phase_tick_ % cfg_.policy_period_ticks == 0) {
-      Policy(posture);
-    }
+    if (phase_ == Phase::kFalling && phase_tick_ % cfg_.policy_period_ticks == 0) Policy();
     const uint32_t servo_clock = phase_ == Phase::kHeld ? tick_ : phase_tick_;
     if (servo_clock % cfg_.servo_period_ticks == 0) {
       for (int i = 0; i < kNumServos; ++i) {
@@ -169,25 +174,23 @@ TickOutputs Controller::Step(const TickInputs& in) {
             PdCommand(cfg_.pd, target_[i], fb_[i].angle, fb_[i].velocity_rad_s);
         cmd_[i].enabled = true;
       }
-      out.servo_update = true;
+      servo_update = true;
     }
-    for (int i = 0; i < kNumServos; ++i) out.cmd[i] = cmd_[i];
   }
-
-  Telemetry& t = out.telemetry;
-  t.tick = tick_;
-  t.time_us = in.now_us;
-  t.phase = phase_;
-  t.action = static_cast<uint8_t>(action_);
-  t.flags = flags_;
-  t.state_index = state_index_;
-  t.psi = posture.psi;
-  t.theta = posture.theta;
+  // Every member given: no zero-fill of the whole struct (a memset call) before the stores.
   const Quat& q = est_.attitude();
-  t.quat[0] = q.w;
-  t.quat[1] = q.x;
-  t.quat[2] = q.y;
-  t.quat[3] = q.z;
+  const TickOutputs out = {servo_update,
+                           {cmd[0], cmd[1]},
+                           {tick_,
+                            in.now_us,
+                            phase_,
+                            static_cast<uint8_t>(action_),
+                            flags_,
+                            state_index_,
+                            posture_.psi,
+                            posture_.theta,
+                            {q.w, q.x, q.y, q.z}}};
+  static_assert(kNumServos == 2, "the initializer above lists two commands");
   ++tick_;
   if (phase_ != Phase::kFault && phase_tick_ < 0xFFFFFFFFu) ++phase_tick_;
   return out;

@@ -39,12 +39,13 @@ EstimatorConfig DefaultEstimatorConfig() {
 
 AccelInfo Summarize(const ImuSample& s) {
   AccelInfo info;
-  uint64_t n2 = 0;
+  // Each square is <= 2^30 and three of them < 2^32: exact in 32 bits, never saturates.
+  uint32_t n2 = 0;
   for (const int16_t a : s.accel_raw) {
-    n2 += static_cast<uint64_t>(int64_t{a} * a);
+    n2 += static_cast<uint32_t>(int32_t{a} * a);
     if (a == INT16_MAX || a == INT16_MIN) info.saturated = true;
   }
-  info.norm_sq = n2 > UINT32_MAX ? UINT32_MAX : static_cast<uint32_t>(n2);
+  info.norm_sq = n2;
   return info;
 }
 
@@ -80,9 +81,11 @@ void Estimator::Update(const ImuSample& s, const AccelInfo& a, uint32_t periods,
   for (int i = 0; i < 3; ++i) {
     if (s.gyro_raw[i] == INT16_MAX || s.gyro_raw[i] == INT16_MIN) gyro_sat_ = true;
     // (raw * 256 - bias_q8) * k_q36 / 2^24 = Q20; |product| < 2^24 * 2^27 = 2^51.
-    const int64_t counts_q8 = int64_t{s.gyro_raw[i]} * 256 - bias_q8_[i];
-    omega_[i] =
-        Q20::FromRaw(SatToI32(RoundShiftRight(counts_q8 * cfg_.gyro_rad_s_per_count_q36, 24)));
+    // |raw * 256| <= 2^23 and the bias is a mean of raw * 256: |counts_q8| <= 2^24, an int32,
+    // so the product is one 32x32 -> 64 multiply.
+    const int32_t counts_q8 = int32_t{s.gyro_raw[i]} * 256 - bias_q8_[i];
+    omega_[i] = Q20::FromRaw(
+        SatToI32(RoundShiftRight(int64_t{counts_q8} * cfg_.gyro_rad_s_per_count_q36, 24)));
   }
   const bool trusted = accel_allowed && !a.saturated && a.norm_sq >= cfg_.accel_trust_lo_sq &&
                        a.norm_sq <= cfg_.accel_trust_hi_sq;
@@ -111,26 +114,28 @@ void Estimator::Update(const ImuSample& s, const AccelInfo& a, uint32_t periods,
   }
   if (periods == 0) return;
   // Half-angle increment h = omega * dt / 2 in Q30 rad; |omega| < 2^31 Q20, k < 2^31.
-  int64_t h[3];
+  // After the clamp |h| <= 2^29: int32, so the squares and products below are 32x32 -> 64.
+  int32_t h[3];
+  const int64_t n = periods > 16 ? 16 : periods;
   for (int i = 0; i < 3; ++i) {
-    h[i] = RoundShiftRight(int64_t{omega_[i].raw()} * cfg_.half_period_q41, 31) *
-           static_cast<int64_t>(periods > 16 ? 16 : periods);
-    h[i] = h[i] > (1 << 29) ? (1 << 29) : (h[i] < -(1 << 29) ? -(1 << 29) : h[i]);
+    const int64_t v = RoundShiftRight(int64_t{omega_[i].raw()} * cfg_.half_period_q41, 31) * n;
+    h[i] = static_cast<int32_t>(v > (1 << 29) ? (1 << 29) : (v < -(1 << 29) ? -(1 << 29) : v));
   }
   // exp(h) = (cos|h|, h sin|h| / |h|) = (1 - h2/2 + h2^2/24, h (1 - h2/6 + h2^2/120)),
   // truncation error below |h|^6 / 720 (< 2^-34 at the gyro's full scale).
-  // |h| <= 2^29 per axis: h2 < 3 * 2^28 and h4 < 9 * 2^26 fit int32 (cheap division).
-  const int32_t h2 =
-      static_cast<int32_t>(RoundShiftRight(h[0] * h[0] + h[1] * h[1] + h[2] * h[2], 30));
+  // |h| <= 2^29 per axis: h2 < 3 * 2^28 and h4 < 9 * 2^26 fit int32 (cheap division), and
+  // sc in (2^30 - 2^27, 2^30 + 2^23).
+  const int32_t h2 = static_cast<int32_t>(
+      RoundShiftRight(int64_t{h[0]} * h[0] + int64_t{h[1]} * h[1] + int64_t{h[2]} * h[2], 30));
   const int32_t h4 = static_cast<int32_t>(RoundShiftRight(int64_t{h2} * h2, 30));
   constexpr int32_t kOne = 1 << 30;
   const int32_t c = kOne - static_cast<int32_t>(RoundShiftRight(h2, 1)) + h4 / 24;
-  const int64_t sc = kOne - h2 / 6 + h4 / 120;
+  const int32_t sc = kOne - h2 / 6 + h4 / 120;
   Quat dq;
   dq.w = Q30::FromRaw(c);
-  dq.x = Q30::FromRaw(SatToI32(RoundShiftRight(h[0] * sc, 30)));
-  dq.y = Q30::FromRaw(SatToI32(RoundShiftRight(h[1] * sc, 30)));
-  dq.z = Q30::FromRaw(SatToI32(RoundShiftRight(h[2] * sc, 30)));
+  dq.x = Q30::FromRaw(SatToI32(RoundShiftRight(int64_t{h[0]} * sc, 30)));
+  dq.y = Q30::FromRaw(SatToI32(RoundShiftRight(int64_t{h[1]} * sc, 30)));
+  dq.z = Q30::FromRaw(SatToI32(RoundShiftRight(int64_t{h[2]} * sc, 30)));
   q_ = Normalize(Multiply(q_, dq));
 }
 

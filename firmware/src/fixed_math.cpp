@@ -10,7 +10,17 @@ constexpr uint32_t kAtanTable[31] = {
     2670163u,   1335087u,   667544u,    333772u,   166886u,   83443u,    41722u,    20861u,
     10430u,     5215u,      2608u,      1304u,     652u,      326u,      163u,      81u,
     41u,        20u,        10u,        5u,        3u,        1u,        1u};
-constexpr int kCordicIterations = 30;
+// kAtanTail[n] = sum of kAtanTable[i] for n <= i < kCordicIterations (kAtanTail[30] = 0).
+struct AtanTail {
+  uint32_t v[kCordicIterations + 1];
+};
+constexpr AtanTail MakeAtanTail() {
+  AtanTail t{};
+  for (int n = kCordicIterations - 1; n >= 0; --n) t.v[n] = t.v[n + 1] + kAtanTable[n];
+  return t;
+}
+constexpr AtanTail kAtanTailTable = MakeAtanTail();
+constexpr const uint32_t* kAtanTail = kAtanTailTable.v;
 // 2^30 / prod(sqrt(1 + 2^-2i)), i < 31: the rotation-mode start that cancels CORDIC gain.
 constexpr int32_t kCordicInvGainQ30 = 652032874;
 
@@ -21,26 +31,49 @@ constexpr int32_t Asr(int32_t v, int n) {
 }
 
 // Leading zero bits of x (64 for 0); the GCC/Clang builtin is CLZ on Cortex-M3/M4.
-int CountLeadingZeros64(uint64_t x) { return x == 0 ? 64 : __builtin_clzll(x); }
+int CountLeadingZeros64(uint64_t x) {
+  return x == 0 ? 64 : __builtin_clzll(x);
+}
+
+// v / 2^n truncated toward zero (C++ division), n in [1, 62]: a floor shift after adding
+// 2^n - 1 to negative values.
+constexpr int64_t DivPow2(int64_t v, int n) {
+  return (v + ((v >> 63) & ((int64_t{1} << n) - 1))) >> n;
+}
+
+uint32_t Isqrt32(uint32_t u) {
+  // Integer Newton (Heron) from above: any start >= floor(sqrt(u)) decreases monotonically
+  // to floor(sqrt(u)) and the first non-decreasing step stops it (Crandall & Pomerance,
+  // "Prime Numbers", Algorithm 9.2.11). u > 0; 0xFFFF >= sqrt(2^32 - 1), and s never drops
+  // below floor(sqrt(u)), so s + u / s < 2^18. UDIV is one instruction on M3/M4.
+  uint32_t s = 0xFFFFu;
+  for (;;) {
+    const uint32_t t = (s + u / s) / 2;
+    if (t >= s) return s;
+    s = t;
+  }
+}
 
 }  // namespace
 
 uint32_t Isqrt64(uint64_t x) {
-  // Digit-by-digit (base 4) square root: exact floor, 32 iterations, no division.
-  uint64_t rem = x;
-  uint64_t root = 0;
-  uint64_t bit = uint64_t{1} << 62;
-  while (bit > rem) bit >>= 2;
-  while (bit != 0) {
-    if (rem >= root + bit) {
-      rem -= root + bit;
-      root = (root >> 1) + bit;
-    } else {
-      root >>= 1;
-    }
-    bit >>= 2;
-  }
-  return static_cast<uint32_t>(root);
+  // Exact floor(sqrt(x)) with 32-bit divisions only: scale x by 4^k to y in [2^62, 2^64)
+  // (floor(floor(sqrt(y)) / 2^k) = floor(sqrt(x))), take the 16-bit root s0 of y's top word,
+  // one Newton step for the low 16 bits (d = (y - (s0 2^16)^2) / (2 s0 2^16), which fits a
+  // 32-bit quotient since y - (s0 2^16)^2 < (2 s0 + 1) 2^32), then correct the last unit by
+  // comparing squares (the step is off by at most a few units).
+  if (x == 0) return 0;
+  const int k = CountLeadingZeros64(x) / 2;
+  const uint64_t y = x << (2 * k);
+  const uint32_t u = static_cast<uint32_t>(y >> 32);   // >= 2^30
+  const uint32_t s0 = Isqrt32(u);                      // in [2^15, 2^16)
+  const uint64_t rem = y - (uint64_t{s0} * s0 << 32);  // < (2 s0 + 1) 2^32
+  const uint32_t d = static_cast<uint32_t>(rem >> 17) / s0;
+  uint64_t r = (uint64_t{s0} << 16) + d;
+  if (r > 0xFFFFFFFFu) r = 0xFFFFFFFFu;
+  while (r * r > y) --r;
+  while (r < 0xFFFFFFFFu && (r + 1) * (r + 1) <= y) ++r;
+  return static_cast<uint32_t>(r >> k);
 }
 
 int32_t InvSqrtRaw(uint64_t x, int frac_in, int frac_out) {
@@ -60,39 +93,69 @@ int32_t InvSqrtRaw(uint64_t x, int frac_in, int frac_out) {
   return q > uint64_t{kQMax} ? kQMax : static_cast<int32_t>(q);
 }
 
-BinaryAngle Atan2(int32_t y, int32_t x) {
-  if (x == 0 && y == 0) return BinaryAngle::FromRaw(0);
-  int64_t xl = x;
-  int64_t yl = y;
-  uint32_t offset = 0;
-  if (xl < 0) {  // rotate by 180 deg into the right half plane (CORDIC converges to +-99 deg)
-    xl = -xl;
-    yl = -yl;
-    offset = 0x80000000u;
+Atan2Cordic::Atan2Cordic(int32_t y, int32_t x) {
+  if (x == 0 && y == 0) {  // angle 0, nothing to iterate
+    done_ = kCordicIterations;
+    return;
   }
+  // x < 0: rotate by 180 deg, (x, y) -> (-x, -y), into the right half plane (CORDIC
+  // converges to +-99 deg). Magnitudes in uint32 hold |INT32_MIN| = 2^31.
+  const bool left = x < 0;
+  uint32_t ax = left ? 0u - static_cast<uint32_t>(x) : static_cast<uint32_t>(x);
+  uint32_t ay = y < 0 ? 0u - static_cast<uint32_t>(y) : static_cast<uint32_t>(y);
+  const bool y_negative = left ? y > 0 : y < 0;  // sign of the rotated y
+  if (left) z_ = 0x80000000u;
   // Normalise so max(|x|, |y|) is in [2^28, 2^29): room for the CORDIC gain (1.647 * sqrt 2).
-  const int64_t ay = yl < 0 ? -yl : yl;
-  const int64_t m = xl > ay ? xl : ay;  // > 0, <= 2^31
-  const int msb = 63 - CountLeadingZeros64(static_cast<uint64_t>(m));
-  const int shift = msb > 28 ? msb - 28 : 0;
-  const int lshift = msb < 28 ? 28 - msb : 0;
-  int32_t xi =
-      static_cast<int32_t>(shift > 0 ? xl / (int64_t{1} << shift) : xl * (int64_t{1} << lshift));
-  int32_t yi =
-      static_cast<int32_t>(shift > 0 ? yl / (int64_t{1} << shift) : yl * (int64_t{1} << lshift));
-  uint32_t z = 0;
-  for (int i = 0; i < kCordicIterations; ++i) {
-    // Rotate toward y = 0: direction +1 while y > 0, else -1. Branch-free (the sign mask
-    // negates): no data-dependent branches, the same instruction count for every input.
-    const int32_t sm = -static_cast<int32_t>(yi <= 0);  // 0 or -1
-    const int32_t dx = (Asr(yi, i) ^ sm) - sm;
-    const int32_t dy = (Asr(xi, i) ^ sm) - sm;
-    const uint32_t um = static_cast<uint32_t>(sm);
-    xi += dx;
-    yi -= dy;
-    z += (kAtanTable[i] ^ um) - um;
+  // Scaling the magnitudes truncates toward zero, as a signed division by 2^shift would.
+  const uint32_t m = ax > ay ? ax : ay;  // > 0, <= 2^31
+  const int msb = 31 - __builtin_clz(m);
+  if (msb > 28) {
+    ax >>= msb - 28;
+    ay >>= msb - 28;
+  } else {
+    ax <<= 28 - msb;
+    ay <<= 28 - msb;
   }
-  return BinaryAngle::FromRaw(z + offset);
+  x_ = static_cast<int32_t>(ax);
+  y_ = y_negative ? -static_cast<int32_t>(ay) : static_cast<int32_t>(ay);
+}
+
+void Atan2Cordic::RunTo(int iterations) {
+  if (iterations > kCordicIterations) iterations = kCordicIterations;
+  int32_t xi = x_;
+  int32_t yi = y_;
+  uint32_t z = z_;
+  for (int i = done_; i < iterations; ++i) {
+    // Rotate toward y = 0: direction +1 while y > 0, else -1 (y = 0 goes -1). A branch per
+    // iteration costs fewer instructions than a sign-mask form on Cortex-M.
+    const int32_t xs = Asr(xi, i);
+    const int32_t ys = Asr(yi, i);
+    if (yi > 0) {
+      xi += ys;
+      yi -= xs;
+      z += kAtanTable[i];
+    } else {
+      xi -= ys;
+      yi += xs;
+      z -= kAtanTable[i];
+    }
+  }
+  x_ = xi;
+  y_ = yi;
+  z_ = z;
+  if (iterations > done_) done_ = iterations;
+}
+
+uint32_t Atan2Cordic::bound_lsb() const {
+  // Each remaining iteration adds +-kAtanTable[i] to z and nothing else: the sum of the
+  // remaining entries bounds the distance to the finished angle (exactly, no rounding).
+  return kAtanTail[done_];
+}
+
+BinaryAngle Atan2(int32_t y, int32_t x) {
+  Atan2Cordic c(y, x);
+  c.RunTo(kCordicIterations);
+  return c.angle();
 }
 
 SinCosQ30 SinCos(BinaryAngle a) {
@@ -137,7 +200,7 @@ bool Normalize3(const int32_t v[3], Q30 out[3]) {
   }
   const int msb = 63 - CountLeadingZeros64(static_cast<uint64_t>(m));  // m <= 2^31
   if (msb > 29) {
-    for (int64_t& c : w) c /= int64_t{1} << (msb - 29);
+    for (int64_t& c : w) c = DivPow2(c, msb - 29);  // = c / 2^(msb - 29), no library call
   } else {
     for (int64_t& c : w) c *= int64_t{1} << (29 - msb);
   }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "felis/fw/qtable.hpp"
 
+#include <cstring>
+
 namespace felis::fw {
 namespace {
 
@@ -9,6 +11,18 @@ constexpr size_t kDimBytes = 12;
 
 uint16_t Get16(const uint8_t* p) {
   return static_cast<uint16_t>(p[0] | (p[1] << 8));
+}
+// Little-endian int16 at any alignment: one load on a little-endian target (Cortex-M3/M4
+// read unaligned halfwords), the portable byte form elsewhere.
+int32_t GetS16(const uint8_t* p) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  int16_t v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+#else
+  const uint16_t u = Get16(p);
+  return u < 32768 ? int32_t{u} : int32_t{u} - 65536;
+#endif
 }
 uint32_t Get32(const uint8_t* p) {
   return uint32_t{p[0]} | (uint32_t{p[1]} << 8) | (uint32_t{p[2]} << 16) | (uint32_t{p[3]} << 24);
@@ -122,10 +136,25 @@ int32_t QValue(const QTable& t, uint32_t state, uint16_t action) {
 
 uint16_t ArgmaxAction(const QTable& t, uint32_t state) {
   if (state >= t.num_states) return 0;
+  // QValue's decoding, one loop per value type (the row is contiguous).
+  const size_t first = size_t{state} * t.num_actions;
   uint16_t best = 0;
+  if (t.value_type == kValueInt8) {
+    const uint8_t* row = t.values + first;
+    int32_t best_value = row[0] < 128 ? int32_t{row[0]} : int32_t{row[0]} - 256;
+    for (uint16_t a = 1; a < t.num_actions; ++a) {
+      const int32_t v = row[a] < 128 ? int32_t{row[a]} : int32_t{row[a]} - 256;
+      if (v > best_value) {  // strict: the first maximum wins ties
+        best_value = v;
+        best = a;
+      }
+    }
+    return best;
+  }
+  const uint8_t* row = t.values + 2 * first;
   int32_t best_value = QValue(t, state, 0);
   for (uint16_t a = 1; a < t.num_actions; ++a) {
-    const int32_t v = QValue(t, state, a);
+    const int32_t v = GetS16(row + 2 * a);
     if (v > best_value) {  // strict: the first maximum wins ties
       best_value = v;
       best = a;

@@ -31,19 +31,19 @@ Quat Normalize(const Quat& q) {
   const int64_t n2_q60 = P(q.w, q.w) + P(q.x, q.x) + P(q.y, q.y) + P(q.z, q.z);
   if (n2_q60 == 0) return Quat{};
   const int64_t n2_q30 = RoundShiftRight(n2_q60, 30);
-  int64_t inv_q30;
+  int32_t inv_q30;  // both branches fit int32: one 32x32 multiply per component below
   const int64_t dev = n2_q30 - kOneQ30;
   if (dev > -(1 << 14) && dev < (1 << 14)) {
     // 1/sqrt(1 + d) = 1 - d/2 + O(d^2); |d| < 2^-16 leaves an error below 2^-33.
-    inv_q30 = kOneQ30 - RoundShiftRight(dev, 1);
+    inv_q30 = static_cast<int32_t>(kOneQ30 - RoundShiftRight(dev, 1));
   } else {
     inv_q30 = InvSqrtRaw(static_cast<uint64_t>(n2_q60), 60, 30);
   }
   Quat r;
-  r.w = Round60(q.w.raw() * inv_q30);
-  r.x = Round60(q.x.raw() * inv_q30);
-  r.y = Round60(q.y.raw() * inv_q30);
-  r.z = Round60(q.z.raw() * inv_q30);
+  r.w = Round60(int64_t{q.w.raw()} * inv_q30);
+  r.x = Round60(int64_t{q.x.raw()} * inv_q30);
+  r.y = Round60(int64_t{q.y.raw()} * inv_q30);
+  r.z = Round60(int64_t{q.z.raw()} * inv_q30);
   return r;
 }
 

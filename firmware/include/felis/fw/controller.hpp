@@ -9,7 +9,8 @@
 // disabled). The PD law runs every servo_period_ticks (held: holding the neutral pose;
 // falling: tracking the policy's targets; landed: holding the last targets). The policy
 // runs at release and then every policy_period_ticks while falling: posture -> state index
-// -> argmax over the table row -> new targets.
+// -> argmax over the table row -> new targets. The telemetry posture (two atan2) is
+// computed every posture_every_ticks only.
 #ifndef FELIS_FW_CONTROLLER_HPP_
 #define FELIS_FW_CONTROLLER_HPP_
 
@@ -31,6 +32,12 @@ struct ControllerConfig {
   uint32_t imu_period_us = 1000;
   uint16_t servo_period_ticks = 20;
   uint16_t policy_period_ticks = 100;
+  // Telemetry psi/theta are recomputed every this many ticks (tick % n == 0) and hold their
+  // last value in between (0: never; 1: every tick). Two CORDIC atan2 cost about as much as
+  // the rest of a tick; the CAN board publishes at 100 Hz (every 10th tick, socketcan
+  // BoardConfig::telemetry_every_ticks), so 10 sends the same values as every tick would.
+  // The policy quantizes its own posture (StateIndexFromQuat), whatever this is.
+  uint16_t posture_every_ticks = 10;
   uint32_t imu_timeout_us = 0;      // no IMU sample for longer: fault
   uint32_t servo_timeout_us = 0;    // no feedback from a servo for longer: fault
   uint32_t max_fall_us = 0;         // falling this long: landed (never lands otherwise)
@@ -82,8 +89,8 @@ class Controller {
 
  private:
   void UpdatePhase(const AccelInfo& a);
-  void Policy(const Posture& p);
-  void SafeOutputs(TickOutputs* out) const;
+  void Policy();
+  void SafeOutputs(ServoCommand cmd[kNumServos]) const;
 
   ControllerConfig cfg_;
   Estimator est_;
@@ -104,6 +111,7 @@ class Controller {
   ServoCommand cmd_[kNumServos];
   uint16_t action_ = 0;
   uint32_t state_index_ = 0;
+  Posture posture_;  // the last computed posture (telemetry)
   ActionSelector* selector_ = nullptr;
 };
 

@@ -20,14 +20,15 @@ constexpr int32_t SatToI32(int64_t v) {
   return v > kQMax ? kQMax : (v < kQMin ? kQMin : static_cast<int32_t>(v));
 }
 
-// v / 2^n rounded to nearest, ties away from zero; n in [0, 62]. Uses only division-free,
-// well-defined operations (right shift of a non-negative value).
+// v / 2^n rounded to nearest, ties away from zero; n in [0, 62]. Division-free and
+// branch-free: for v < 0, -((-v + half) >> n) = ceil((v - half) / 2^n)
+// = floor((v - half + 2^n - 1) / 2^n) = floor((v + half - 1) / 2^n), and v >> 63 is -1 for
+// v < 0 (0 otherwise), so both signs are (v + half + (v >> 63)) >> n (arithmetic shift, as
+// GCC and Clang define it). As before, v + half must not overflow int64.
 constexpr int64_t RoundShiftRight(int64_t v, int n) {
   if (n <= 0) return v;
   const int64_t half = int64_t{1} << (n - 1);
-  if (v >= 0) return (v + half) >> n;
-  // -v cannot overflow: callers never pass INT64_MIN (products of two int32 are > -2^62).
-  return -((-v + half) >> n);
+  return (v + half + (v >> 63)) >> n;
 }
 
 // v * 2^n saturated to int32; n in [0, 31]. Done by multiplication: a left shift of a

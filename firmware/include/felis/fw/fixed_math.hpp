@@ -18,7 +18,7 @@
 
 namespace felis::fw {
 
-inline constexpr int64_t kAtan2MaxErrorLsb = 32;  // 32 / 2^32 turn = 2.7e-6 deg (measured 14)
+inline constexpr int64_t kAtan2MaxErrorLsb = 32;   // 32 / 2^32 turn = 2.7e-6 deg (measured 14)
 inline constexpr int64_t kSinCosMaxErrorLsb = 32;  // 32 / 2^30 = 3.0e-8 (measured 18)
 
 // floor(sqrt(x)), exact, for all x.
@@ -48,6 +48,27 @@ Q<F> InvSqrt(Q<F> x) {
 
 // The angle of the vector (x, y), any common scale; (0, 0) gives 0.
 BinaryAngle Atan2(int32_t y, int32_t x);
+
+inline constexpr int kCordicIterations = 30;
+
+// Atan2's vectoring CORDIC, resumable: after RunTo(n) the angle is that of n iterations, and
+// the finished Atan2(y, x) (RunTo(kCordicIterations), the same bits) lies within
+// bound_lsb() of it (mod 2^32). Lets a caller that only needs a quantized angle stop early
+// when no bin edge is that close, and finish otherwise, without starting again.
+class Atan2Cordic {
+ public:
+  Atan2Cordic(int32_t y, int32_t x);
+  void RunTo(int iterations);  // continue up to `iterations` (<= kCordicIterations) in total
+  BinaryAngle angle() const { return BinaryAngle::FromRaw(z_); }
+  uint32_t bound_lsb() const;  // 0 once finished
+  int iterations_done() const { return done_; }
+
+ private:
+  int32_t x_ = 0;
+  int32_t y_ = 0;
+  uint32_t z_ = 0;  // angle so far, including the 180 deg offset of a left-half-plane input
+  int done_ = 0;
+};
 
 struct SinCosQ30 {
   Q30 sin;

@@ -8,6 +8,7 @@
 
 #include "felis/fw/angle.hpp"
 #include "felis/fw/quaternion.hpp"
+#include "felis/fw/state.hpp"
 
 namespace felis::fw {
 
@@ -20,6 +21,12 @@ struct Posture {
 // better conditioned near +-90 deg); error within kAtan2MaxErrorLsb plus the quaternion's
 // rounding (a few Q30 LSB).
 Posture PostureFromQuat(const Quat& q);
+
+// StateIndex(s, f) with f's psi and theta replaced by PostureFromQuat(q): the same index,
+// bit for bit, for fewer instructions. The two CORDICs stop after a few iterations when no
+// bin edge of s lies within their remaining error bound (Atan2Cordic::bound_lsb), and run
+// to the end otherwise. The policy tick's quantizer (Controller::Policy).
+uint32_t StateIndexFromQuat(const StateSpace& s, const Quat& q, FeatureVector f);
 
 }  // namespace felis::fw
 
