@@ -4,7 +4,7 @@ on the emulated Cortex-M4F and Cortex-M3 (QEMU has no cycle counter; a TCG plugi
 executed guest instructions, tests/bench/target/insncount.c, built here with the host cc).
 
   python3 tests/bench/target/target_bench.py [--presets cortex-m4 cortex-m3] [--no-build]
-                                             [--profile N] [--json OUT]
+                                             [--profile N] [--json OUT] [--baseline REV]
   python3 tests/bench/target/target_bench.py --selftest --build-dir build/cortex-m4
 
 Per preset it (re)builds the tree (cmake --preset P; cmake --build --preset P), reads the
@@ -14,6 +14,9 @@ Controller::Step, the same run ctest checks bit for bit) with the plugin. Each S
 bracketed by marker calls and tagged held / falling (no policy decision) / policy / landed;
 the markers' own overhead (an empty region) is subtracted, so the figures are the
 instructions of Step() itself, callees included.
+--baseline REV also builds and measures git revision REV (exported with git archive into
+build/target-bench/baseline-REV, its own build trees there; the work tree is not touched) and
+prints both side by side: the before/after of a change in one run.
 --selftest only checks the plugin: a 100-NOP region must count exactly 100 (ctest smoke run).
 """
 import argparse
@@ -98,12 +101,13 @@ def selftest(build_dir, plugin):
     return 0 if n == 5 and lo == 100 and hi == 100 else 1
 
 
-def bench(preset, build_dir, plugin, do_build, profile):
+def bench(preset, build_dir, plugin, do_build, profile, root=ROOT, label=None):
+    label = label or preset
     if do_build:
         if not os.path.exists(os.path.join(build_dir, "CMakeCache.txt")):
-            subprocess.run(["cmake", "--preset", preset], cwd=ROOT, check=True,
+            subprocess.run(["cmake", "--preset", preset], cwd=root, check=True,
                            stdout=subprocess.DEVNULL)
-        subprocess.run(["cmake", "--build", "--preset", preset], cwd=ROOT, check=True,
+        subprocess.run(["cmake", "--build", "--preset", preset], cwd=root, check=True,
                        stdout=subprocess.DEVNULL)
     bindir = os.path.join(build_dir, "bin")
     with open(os.path.join(bindir, "felis-fw.size.json"), encoding="utf-8") as f:
@@ -116,23 +120,54 @@ def bench(preset, build_dir, plugin, do_build, profile):
     n_f, mean_f, _, _ = rows["falling"]
     n_p, mean_p, _, _ = rows["policy"]
     fall_mean = (mean_f * n_f + mean_p * n_p) / max(1, n_f + n_p)
-    print(f"[{preset}] felis-fw.elf ({board_of(build_dir)}): flash {size['flash_b']} B, "
+    print(f"[{label}] felis-fw.elf ({board_of(build_dir)}): flash {size['flash_b']} B, "
           f"RAM {size['ram_b']} B (data {size['data_b']} + bss {size['bss_b']} + stack "
           f"reserve {size['stack_reserved_b']}), max stack {size['max_stack_b']} B "
           f"(main {size['main_stack_b']} + ISR {size['isr_stack_b']})")
-    print(f"[{preset}] instructions per Controller::Step() (exact, QEMU TCG plugin):")
+    print(f"[{label}] instructions per Controller::Step() (exact, QEMU TCG plugin):")
     for kind, (n, mean, lo, hi) in rows.items():
-        print(f"[{preset}]   {kind:8s} n={n:5d} mean {mean:8.1f} min {lo:6d} max {hi:6d}")
-    print(f"[{preset}]   whole fall (falling+policy ticks) mean {fall_mean:.1f} "
+        print(f"[{label}]   {kind:8s} n={n:5d} mean {mean:8.1f} min {lo:6d} max {hi:6d}")
+    print(f"[{label}]   whole fall (falling+policy ticks) mean {fall_mean:.1f} "
           f"(aim < {AIM_TICK}); policy max {rows['policy'][3]} (aim < {AIM_POLICY})")
     if prof:
         ticks = sum(r[0] for r in rows.values())
-        print(f"[{preset}] where Step() spends them (instructions per tick over all {ticks} "
+        print(f"[{label}] where Step() spends them (instructions per tick over all {ticks} "
               f"ticks, top {len(prof)} functions):")
         for (count, _), name in zip(prof, demangle([p[1] for p in prof])):
-            print(f"[{preset}]   {count / max(1, ticks):8.1f}  {name[:90]}")
+            print(f"[{label}]   {count / max(1, ticks):8.1f}  {name[:90]}")
     return {"preset": preset, "size": size, "ticks": rows, "fall_mean": fall_mean,
             "profile": prof}
+
+
+def export_revision(rev):
+    """The tree of git revision rev under build/target-bench/baseline-<sha> (kept between
+    runs, so its build trees are incremental)."""
+    sha = subprocess.run(["git", "rev-parse", "--short", rev], cwd=ROOT, check=True,
+                         capture_output=True, text=True).stdout.strip()
+    src = os.path.join(ROOT, "build", "target-bench", f"baseline-{sha}")
+    if not os.path.exists(os.path.join(src, "CMakePresets.json")):
+        os.makedirs(src, exist_ok=True)
+        archive = subprocess.run(["git", "archive", "--format=tar", sha], cwd=ROOT, check=True,
+                                 capture_output=True).stdout
+        subprocess.run(["tar", "-x", "-C", src], input=archive, check=True)
+    return src
+
+
+def compare(rev, base, results):
+    print(f"before ({rev}) -> after (work tree):")
+    print(f"{'':30s}" + "".join(f"{r['preset']:>26s}" for r in results))
+
+    def row(name, get):
+        cells = "".join(f"{get(b):>11} -> {get(r):<11}  " for b, r in zip(base, results))
+        print(f"{name:30s}{cells}")
+
+    row("flash B", lambda r: r["size"]["flash_b"])
+    row("RAM B", lambda r: r["size"]["ram_b"])
+    row("max stack B", lambda r: r["size"]["max_stack_b"])
+    for kind in ("held", "falling", "policy", "landed"):
+        row(f"{kind} tick mean", lambda r, k=kind: f"{r['ticks'][k][1]:.1f}")
+        row(f"{kind} tick max", lambda r, k=kind: r["ticks"][k][3])
+    row("whole fall mean (aim < 1000)", lambda r: f"{r['fall_mean']:.1f}")
 
 
 def main():
@@ -142,6 +177,8 @@ def main():
     ap.add_argument("--selftest", action="store_true")
     ap.add_argument("--build-dir", help="with --selftest: the cross build tree")
     ap.add_argument("--json", help="write the figures to this file")
+    ap.add_argument("--baseline", metavar="REV",
+                    help="also measure git revision REV and print before/after")
     ap.add_argument("--profile", type=int, default=0, metavar="N",
                     help="also print the N functions Step() spends most instructions in")
     args = ap.parse_args()
@@ -151,6 +188,11 @@ def main():
     plugin = build_plugin(os.path.join(ROOT, "build", "target-bench"))
     results = [bench(p, os.path.join(ROOT, "build", p), plugin, not args.no_build, args.profile)
                for p in args.presets]
+    if args.baseline:
+        src = export_revision(args.baseline)
+        base = [bench(p, os.path.join(src, "build", p), plugin, True, 0, root=src,
+                      label=f"{p} @{args.baseline}") for p in args.presets]
+        compare(args.baseline, base, results)
     if args.json:
         with open(args.json, "w", encoding="utf-8") as f:
             json.dump(results, f, indent=1)
