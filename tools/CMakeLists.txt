@@ -11,6 +11,9 @@ add_executable(felis
   felis/cmd_eval.cpp
   felis/cmd_plan.cpp
   felis/cmd_plant.cpp
+  felis/plant_bus.cpp
+  felis/plant_lockstep.cpp
+  felis/plant_realtime.cpp
   felis/checkpoint.cpp
   felis/progress.cpp
   felis/cmd_demo.cpp

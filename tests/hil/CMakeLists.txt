@@ -15,11 +15,19 @@ add_executable(hil_fall_test hil_fall_test.cpp peer.cpp)
 target_include_directories(hil_fall_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hil_fall_test PRIVATE felis_hal_socketcan felis_warnings)
 add_dependencies(hil_fall_test felis felis-fw)
+# Real time and fault injection: felis plant + felis-fw free-running over vcan0.
+add_executable(hil_realtime_test hil_realtime_test.cpp peer.cpp)
+target_include_directories(hil_realtime_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hil_realtime_test PRIVATE felis_hal_socketcan felis_warnings)
+add_dependencies(hil_realtime_test felis felis-fw)
 # run_vcan.sh copies each --aux file to /aux under its own name: the data files get theirs here.
 set(hil_aux_dir ${CMAKE_CURRENT_BINARY_DIR}/aux)
 file(MAKE_DIRECTORY ${hil_aux_dir})
 configure_file(${PROJECT_SOURCE_DIR}/config/robot.json ${hil_aux_dir}/robot.json COPYONLY)
-configure_file(${PROJECT_SOURCE_DIR}/config/policies/paper.qtab ${hil_aux_dir}/paper.qtab COPYONLY)
+foreach(policy paper extended)
+  configure_file(${PROJECT_SOURCE_DIR}/config/policies/${policy}.qtab ${hil_aux_dir}/${policy}.qtab
+                 COPYONLY)
+endforeach()
 
 add_executable(qemu_exit qemu_exit.c)
 target_link_libraries(qemu_exit PRIVATE felis_warnings)
@@ -29,7 +37,7 @@ add_test(NAME hil_vcan
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_vcan.sh --work ${hil_dir}
                  --qemu-exit $<TARGET_FILE:qemu_exit> --aux $<TARGET_FILE:felis-fw>
                  --aux $<TARGET_FILE:felis> --aux ${hil_aux_dir}/robot.json
-                 --aux ${hil_aux_dir}/paper.qtab
+                 --aux ${hil_aux_dir}/paper.qtab --aux ${hil_aux_dir}/extended.qtab
                  -- $<TARGET_FILE:hil_socketcan_test> $<TARGET_FILE:hil_lockstep_test>
                     $<TARGET_FILE:hil_fall_test>)
 set_tests_properties(hil_vcan PROPERTIES LABELS hil TIMEOUT 240

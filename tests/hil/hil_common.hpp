@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "felis/hal/socketcan/can_socket.hpp"
 #include "peer.hpp"
@@ -81,6 +82,46 @@ inline void SleepUntil(int64_t t_ns) {
   if (t_ns > now) {
     usleep(static_cast<useconds_t>((t_ns - now) / 1000));
   }
+}
+
+// Starts argv (argv[0] a path) with stdout to out_path (empty: inherited); returns the pid.
+inline pid_t Spawn(const char* const* argv, const std::string& out_path) {
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (!out_path.empty() && std::freopen(out_path.c_str(), "w", stdout) == nullptr) _exit(126);
+    execv(argv[0], const_cast<char* const*>(argv));
+    _exit(127);
+  }
+  return pid;
+}
+
+// Waits for a spawned process; returns its exit status (100 = killed by a signal).
+inline int Wait(pid_t pid) {
+  int st = 0;
+  waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 100;
+}
+
+inline std::vector<std::string> ReadLines(const std::string& path) {
+  std::vector<std::string> lines(1);
+  if (std::FILE* f = std::fopen(path.c_str(), "r")) {
+    for (int c = std::fgetc(f); c != EOF; c = std::fgetc(f)) {
+      if (c == '\n') {
+        lines.emplace_back();
+      } else {
+        lines.back().push_back(static_cast<char>(c));
+      }
+    }
+    std::fclose(f);
+  }
+  if (lines.back().empty()) lines.pop_back();
+  return lines;
+}
+
+inline std::string ReadFirstLine(const std::string& path) {
+  const std::vector<std::string> lines = ReadLines(path);
+  return lines.empty() ? std::string() : lines[0];
 }
 
 }  // namespace felis::hil

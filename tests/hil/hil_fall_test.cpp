@@ -7,9 +7,6 @@
 // identical integers (hal/socketcan/README.md, "Lockstep").
 // Files (copied to /aux by run_vcan.sh): felis, felis-fw, robot.json, paper.qtab.
 // Usage: hil_fall_test [--iface vcan0] [--log-dir DIR]; env FELIS_HIL_AUX overrides /aux.
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -20,37 +17,13 @@
 namespace sc = felis::hal::socketcan;
 using felis::hil::g_iface;
 using felis::hil::g_log_dir;
+using felis::hil::ReadFirstLine;
+using felis::hil::Spawn;
+using felis::hil::Wait;
 
 namespace {
 
 std::string g_aux = "/aux";
-
-// Runs argv with stdout to out_path; returns the exit status (100 = killed / no exec).
-pid_t Spawn(const char* const* argv, const std::string& out_path) {
-  std::fflush(stdout);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (!out_path.empty() && std::freopen(out_path.c_str(), "w", stdout) == nullptr) _exit(126);
-    execv(argv[0], const_cast<char* const*>(argv));
-    _exit(127);
-  }
-  return pid;
-}
-
-int Wait(pid_t pid) {
-  int st = 0;
-  waitpid(pid, &st, 0);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : 100;
-}
-
-std::string ReadFirstLine(const std::string& path) {
-  std::string line;
-  if (std::FILE* f = std::fopen(path.c_str(), "r")) {
-    for (int c = std::fgetc(f); c != EOF && c != '\n'; c = std::fgetc(f)) line.push_back(static_cast<char>(c));
-    std::fclose(f);
-  }
-  return line;
-}
 
 void TestLockstepFallEqualsInProcess() {
   const std::string felis = g_aux + "/felis", fw = g_aux + "/felis-fw";

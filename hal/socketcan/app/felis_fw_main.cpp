@@ -3,9 +3,16 @@
 // (no Bullet, no plant), as it would run on a Linux controller next to real servos and IMU.
 //
 //   felis-fw --can IFACE (--table FILE | --zero-table) [--lockstep] [--log FILE]
-//            [--commands CSV] [--ticks N] [--run-id N]
+//            [--commands CSV] [--ticks N] [--run-id N] [--time-scale N]
+//            [--imu-timeout-ms MS] [--servo-timeout-ms MS]
 //
-// Real time (default): a 1 kHz loop on CLOCK_MONOTONIC for --ticks ticks (0 = forever).
+// Real time (default): announces itself with CONTROL hello (mode real time) every 100 ms until
+// the first IMU sample arrives (at most --hello-tries times), then a 1 kHz loop on
+// CLOCK_MONOTONIC for --ticks ticks (0 = until the plant's CONTROL end). --time-scale N runs
+// that loop (and the firmware's clock) N times slower than the wall clock, for a plant that
+// cannot keep real time (`felis plant --time-scale N`). The timeouts set both the backend's
+// watchdogs and the firmware's own stale-data limits (firmware time; defaults 10 ms IMU,
+// servo: backend 60 ms, firmware the servo's command timeout).
 // Lockstep: announces itself with CONTROL hello and steps on the plant's SYNC until CONTROL
 // end (hal/socketcan/README.md). --zero-table flies an all-zero table of the paper's state
 // space (always action 0): a valid policy for bus tests when no trained table is at hand.
@@ -52,7 +59,8 @@ std::vector<uint8_t> ZeroTable() {
 int Usage() {
   std::fprintf(stderr,
                "usage: felis-fw --can IFACE (--table FILE | --zero-table) [--lockstep] "
-               "[--log FILE] [--commands CSV] [--ticks N] [--run-id N]\n");
+               "[--log FILE] [--commands CSV] [--ticks N] [--run-id N] [--time-scale N] "
+               "[--imu-timeout-ms MS] [--servo-timeout-ms MS] [--hello-tries N]\n");
   return 1;
 }
 
@@ -65,6 +73,7 @@ int main(int argc, char** argv) {
   bool zero_table = false;
   long ticks = 0;
   uint32_t run_id = 1;
+  long imu_timeout_ms = 0, servo_timeout_ms = 0, hello_tries = 200;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
@@ -84,6 +93,21 @@ int main(int argc, char** argv) {
       ticks = std::strtol(argv[++i], nullptr, 10);
     } else if (a == "--run-id" && has_value) {
       run_id = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
+    } else if (a == "--time-scale" && has_value) {
+      cfg.time_scale = static_cast<int32_t>(std::strtol(argv[++i], nullptr, 10));
+      if (cfg.time_scale < 1 || cfg.time_scale > 100) {
+        std::fprintf(stderr, "felis-fw: --time-scale must be an integer 1..100\n");
+        return 1;
+      }
+    } else if ((a == "--imu-timeout-ms" || a == "--servo-timeout-ms") && has_value) {
+      const long v = std::strtol(argv[++i], nullptr, 10);
+      if (v < 1 || v > 10000) {
+        std::fprintf(stderr, "felis-fw: %s must be 1..10000 ms\n", a.c_str());
+        return 1;
+      }
+      (a == "--imu-timeout-ms" ? imu_timeout_ms : servo_timeout_ms) = v;
+    } else if (a == "--hello-tries" && has_value) {
+      hello_tries = std::strtol(argv[++i], nullptr, 10);
     } else {
       return Usage();
     }
@@ -98,7 +122,16 @@ int main(int argc, char** argv) {
     std::ifstream in(table_path, std::ios::binary);
     table.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
-  fw::Controller controller(fw::DefaultControllerConfig());
+  fw::ControllerConfig ccfg = fw::DefaultControllerConfig();
+  if (imu_timeout_ms > 0) {
+    cfg.imu_timeout_ns = imu_timeout_ms * 1'000'000;
+    ccfg.imu_timeout_us = static_cast<uint32_t>(imu_timeout_ms * 1000);
+  }
+  if (servo_timeout_ms > 0) {
+    cfg.servo_timeout_ns = servo_timeout_ms * 1'000'000;
+    ccfg.servo_timeout_us = static_cast<uint32_t>(servo_timeout_ms * 1000);
+  }
+  fw::Controller controller(ccfg);
   const fw::QTableError terr = controller.Start(table.data(), table.size());
   if (terr != fw::QTableError::kOk) {
     std::fprintf(stderr, "felis-fw: table refused (error %d)\n", static_cast<int>(terr));
@@ -137,13 +170,23 @@ int main(int argc, char** argv) {
       ++n;
     }
   } else {
+    board.SendHello(run_id);
+    for (long tries = 1; !board.WaitForImu(100); ++tries) {
+      if (tries >= hello_tries) {
+        std::fprintf(stderr, "felis-fw: no IMU sample on %s\n", cfg.iface.c_str());
+        return 1;
+      }
+      board.SendHello(run_id);  // the plant may not be listening yet
+    }
     timespec next{};
     clock_gettime(CLOCK_MONOTONIC, &next);
     while (ticks == 0 || n < ticks) {
-      board.BeginTick(0);
+      if (board.BeginTick(0) == sc::TickStart::kEnd) {
+        break;
+      }
       last_phase = runner.Tick().telemetry.phase;
       ++n;
-      next.tv_nsec += 1000000;
+      next.tv_nsec += 1000000L * cfg.time_scale;
       if (next.tv_nsec >= 1000000000) {
         next.tv_nsec -= 1000000000;
         ++next.tv_sec;
@@ -154,11 +197,21 @@ int main(int argc, char** argv) {
   const sc::BoardStats& st = board.stats();
   std::printf(
       "felis-fw: %ld ticks, phase %d at the end, release tick %u, impact tick %u, "
-      "%llu servo commands, %llu safe, %llu IMU samples, faults 0x%02X, decode errors %u\n",
+      "%llu servo commands, %llu safe, %llu IMU samples (%llu lost), replies %llu %llu, "
+      "faults 0x%02X, decode errors %u\n",
       n, static_cast<int>(last_phase), controller.release_tick(), controller.impact_tick(),
       static_cast<unsigned long long>(st.servo_commands),
       static_cast<unsigned long long>(st.safe_commands),
-      static_cast<unsigned long long>(st.imu_samples), board.fault_flags(),
+      static_cast<unsigned long long>(st.imu_samples),
+      static_cast<unsigned long long>(st.imu_seq_gaps),
+      static_cast<unsigned long long>(st.replies[0]),
+      static_cast<unsigned long long>(st.replies[1]), board.fault_flags(),
       board.decoder().counters().Errors());
+  if (st.faulted) {
+    // Firmware time (us): when the backend's watchdog fired and when it was last fed.
+    std::printf("felis-fw: FAULT 0x%02X at %u us; last IMU sample %u us, last replies %u %u us\n",
+                st.first_fault_flags, st.first_fault_us, st.last_imu_us, st.last_reply_us[0],
+                st.last_reply_us[1]);
+  }
   return rc;
 }

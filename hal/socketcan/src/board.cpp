@@ -65,7 +65,8 @@ uint32_t SocketCanBoard::NowUsImpl() {
   if (config_.lockstep) {
     return step_ * 1000U;  // plant time: one step = one 1 ms IMU period
   }
-  return static_cast<uint32_t>((MonotonicNs() - epoch_ns_) / 1000);
+  const int64_t scale = config_.time_scale > 1 ? config_.time_scale : 1;
+  return static_cast<uint32_t>((MonotonicNs() - epoch_ns_) / (1000 * scale));
 }
 
 bool SocketCanBoard::Transmit(const can::Frame& f) {
@@ -178,6 +179,9 @@ TickStart SocketCanBoard::BeginTick(int timeout_ms) {
   if (!config_.lockstep) {
     Drain(0);
     RunWatchdogs();
+    if (end_seen_) {
+      return TickStart::kEnd;
+    }
     return socket_.is_down() ? TickStart::kDown : TickStart::kReady;
   }
   sync_seen_ = false;
@@ -200,6 +204,18 @@ TickStart SocketCanBoard::BeginTick(int timeout_ms) {
   }
   RunWatchdogs();
   return TickStart::kReady;
+}
+
+bool SocketCanBoard::WaitForImu(int timeout_ms) {
+  const int64_t deadline = MonotonicNs() + int64_t{timeout_ms} * 1'000'000;
+  while (stats_.imu_samples == 0 && !end_seen_) {
+    const int64_t left_ms = (deadline - MonotonicNs()) / 1'000'000;
+    if (left_ms < 0) {
+      break;
+    }
+    Drain(static_cast<int>(left_ms));
+  }
+  return stats_.imu_samples > 0;
 }
 
 void SocketCanBoard::EndTick() {
@@ -248,6 +264,15 @@ void SocketCanBoard::RunWatchdogs() {
   }
   const bool was_faulted = (fault_flags_ & kWatchdogFaults) != 0;
   fault_flags_ = f;
+  if ((f & kWatchdogFaults) != 0 && !stats_.faulted) {
+    stats_.faulted = true;
+    stats_.first_fault_flags = f;
+    stats_.first_fault_us = static_cast<uint32_t>(now / 1000);
+    stats_.last_imu_us = static_cast<uint32_t>(imu_wd_.last_ns() / 1000);
+    for (int i = 0; i < fw::kNumServos; ++i) {
+      stats_.last_reply_us[i] = static_cast<uint32_t>(servo_wd_[i].last_ns() / 1000);
+    }
+  }
   if ((f & kWatchdogFaults) != 0 &&
       (!was_faulted || now - last_safe_ns_ >= config_.safe_resend_ns)) {
     last_safe_ns_ = now;

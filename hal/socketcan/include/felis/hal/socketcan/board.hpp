@@ -35,6 +35,10 @@ struct BoardConfig {
   int64_t safe_resend_ns = 20'000'000;        // safe command repeated while faulted
   uint32_t telemetry_every_ticks = 10;        // 100 Hz telemetry at the 1 kHz tick
   bool lockstep = false;
+  // Real time only: wall-clock ns per firmware ns (1 = real time). A plant too slow for real
+  // time (Bullet in a TCG VM runs ~12x slower than native) and its controller both run slowed
+  // by the same integer factor, so the loop stays free-running and asynchronous.
+  int32_t time_scale = 1;
   std::string log_path;  // candump -L log of every frame; empty = no log
   // CSV of every MIT command sent (servo,position_urad,velocity_urad_s,kd_unm_s_per_rad,safe),
   // in bus order: what the controller asked for, to check the log against; empty = none.
@@ -49,6 +53,11 @@ struct BoardStats {
   uint64_t imu_seq_gaps = 0;  // IMU samples lost (sequence jumps)
   uint64_t replies[fw::kNumServos] = {0, 0};
   uint64_t lockstep_missing = 0;  // SYNC said more data frames than arrived
+  // First tick with a backend watchdog fault (can::kFault* bits then), NowUs() time; and the
+  // watchdog feed times at that moment (last IMU sample, last reply per servo), NowUs() time.
+  bool faulted = false;
+  uint8_t first_fault_flags = 0;
+  uint32_t first_fault_us = 0, last_imu_us = 0, last_reply_us[fw::kNumServos] = {0, 0};
 };
 
 enum class TickStart : uint8_t { kReady, kTimeout, kEnd, kDown };
@@ -62,9 +71,13 @@ class SocketCanBoard : public BoardBase<SocketCanBoard> {
   bool Open(const BoardConfig& config);
   const std::string& error() const { return error_; }
 
-  // Real time: drains pending frames and runs the watchdogs (returns kReady). Lockstep: waits
-  // up to timeout_ms for the plant's SYNC; kEnd when the plant sent CONTROL end.
+  // Real time: drains pending frames and runs the watchdogs (returns kReady, or kEnd once the
+  // plant sent CONTROL end). Lockstep: waits up to timeout_ms for the plant's SYNC; kEnd when
+  // the plant sent CONTROL end.
   TickStart BeginTick(int timeout_ms);
+  // Real time, before the first tick: receives for up to timeout_ms; true once a complete IMU
+  // sample arrived (the plant is up; the watchdogs arm at the first tick after it).
+  bool WaitForImu(int timeout_ms);
   // Lockstep: sends DONE(step, frames sent this tick). Real time: nothing.
   void EndTick();
   // Lockstep: announces this controller (CONTROL hello) so the plant starts.

@@ -1,0 +1,212 @@
+// SPDX-License-Identifier: MIT
+// HIL in real time and under faults on a real kernel's vcan (issue 6): `felis plant --can`
+// (wall-clock paced Bullet plant as both MIT servos and the IMU) against `felis-fw --can`
+// (free-running 1 kHz firmware loop), two processes, no lockstep.
+//   1. real time: the fall lands on its feet; frames sent/lost and the round trip are printed;
+//   2. 5 % of the plant's frames dropped: still on its feet;
+//   3. servo 2 silenced, 4. IMU silenced: felis-fw's watchdog fault comes within 50 ms of the
+//      watchdog time after the device's last frame, and from then on only the safe command
+//      (velocity 0, kp 0) reaches the bus, for both servos (read from the plant's candump log).
+// The case is the extended policy from psi0 = 150 deg, theta0 = 0 (kCase*): the committed table
+// lands it on its feet in-process (`felis drop --policy extended --psi0 150 --json`, checked
+// first, so a retrained table that no longer does fails loudly here, not as a HIL fault).
+// Bullet in the TCG VM runs ~12x slower than native, too slow for 1 ms of physics per 1 ms of
+// wall time, so both processes run slowed by FELIS_HIL_TIME_SCALE (default 4; 1 on real
+// hardware): every time below (timeouts, silence, 50 ms) is plant/firmware time.
+// Files in /aux (run_vcan.sh --aux): felis, felis-fw, robot.json, extended.qtab.
+#include <cinttypes>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "felis/can/decoder.hpp"
+#include "felis/can/ids.hpp"
+#include "felis/can/mit.hpp"
+#include "felis/hal/socketcan/board.hpp"
+#include "hil_common.hpp"
+
+namespace sc = felis::hal::socketcan;
+namespace can = felis::can;
+using felis::hil::g_iface;
+using felis::hil::g_log_dir;
+
+namespace {
+
+constexpr const char* kCasePsi0 = "150";
+constexpr const char* kCaseTheta0 = "0";
+constexpr int kImuTimeoutMs = 100;    // felis-fw watchdogs in the VM (README: TCG stalls)
+constexpr int kServoTimeoutMs = 150;
+constexpr double kFaultSlackMs = 50;  // issue 6: fault within 50 ms of the watchdog time
+std::string g_aux = "/aux";
+int g_scale = 4;
+
+struct LogFrame {
+  int64_t t_us;  // candump timestamp, us
+  can::Frame frame;
+};
+
+// Reads a candump -L log: "(sec.usec) iface ID#HEX".
+std::vector<LogFrame> ReadCandump(const std::string& path) {
+  std::vector<LogFrame> out;
+  for (const std::string& line : felis::hil::ReadLines(path)) {
+    long long sec = 0, usec = 0;
+    char iface[32], body[64];
+    if (std::sscanf(line.c_str(), "(%lld.%lld) %31s %63s", &sec, &usec, iface, body) != 4) continue;
+    const std::string b = body;
+    const size_t hash = b.find('#');
+    if (hash == std::string::npos || hash > 3) continue;  // error frames: 8-digit IDs
+    LogFrame f{sec * 1000000 + usec, {}};
+    f.frame.id = static_cast<uint32_t>(std::strtoul(b.substr(0, hash).c_str(), nullptr, 16));
+    const std::string hex = b.substr(hash + 1);
+    f.frame.dlc = static_cast<uint8_t>(hex.size() / 2);
+    for (size_t i = 0; i < f.frame.dlc && i < 8; ++i)
+      f.frame.data[i] = static_cast<uint8_t>(std::strtoul(hex.substr(2 * i, 2).c_str(), nullptr, 16));
+    out.push_back(f);
+  }
+  return out;
+}
+
+struct Run {
+  int plant_rc = -1, fw_rc = -1;
+  std::string landing, bus, fw_out;
+  std::string plant_log;
+};
+
+Run Fly(const std::string& name, const std::vector<std::string>& plant_extra) {
+  const std::string felis = g_aux + "/felis", fw = g_aux + "/felis-fw";
+  const std::string robot = g_aux + "/robot.json", table = g_aux + "/extended.qtab";
+  const std::string scale = std::to_string(g_scale);
+  const std::string imu_to = std::to_string(kImuTimeoutMs), servo_to = std::to_string(kServoTimeoutMs);
+  Run r;
+  r.plant_log = g_log_dir + "/" + name + "_plant.log";
+  const std::string fw_log = g_log_dir + "/" + name + "_fw.log";
+  const std::string fw_csv = g_log_dir + "/" + name + "_fw_commands.csv";
+  const std::string plant_out = g_log_dir + "/" + name + "_plant.json";
+  const std::string fw_out = g_log_dir + "/" + name + "_fw.txt";
+  std::vector<std::string> pa = {felis, "--robot", robot, "plant", "--can", g_iface,
+                                 "--psi0", kCasePsi0, "--theta0", kCaseTheta0, "--seed", "1",
+                                 "--time-scale", scale, "--log", r.plant_log, "--hello-timeout", "10"};
+  pa.insert(pa.end(), plant_extra.begin(), plant_extra.end());
+  std::vector<const char*> pargv;
+  for (const std::string& s : pa) pargv.push_back(s.c_str());
+  pargv.push_back(nullptr);
+  const char* fargv[] = {fw.c_str(), "--can", g_iface.c_str(), "--table", table.c_str(),
+                         "--time-scale", scale.c_str(), "--imu-timeout-ms", imu_to.c_str(),
+                         "--servo-timeout-ms", servo_to.c_str(), "--log", fw_log.c_str(),
+                         "--commands", fw_csv.c_str(), "--hello-tries", "100", nullptr};
+  const int64_t t0 = sc::MonotonicNs();
+  const pid_t plant_pid = felis::hil::Spawn(pargv.data(), plant_out);
+  const pid_t fw_pid = felis::hil::Spawn(fargv, fw_out);
+  r.plant_rc = felis::hil::Wait(plant_pid);
+  r.fw_rc = felis::hil::Wait(fw_pid);
+  const std::vector<std::string> lines = felis::hil::ReadLines(plant_out);
+  r.landing = lines.size() > 0 ? lines[0] : "";
+  r.bus = lines.size() > 1 ? lines[1] : "";
+  const std::vector<std::string> fw_lines = felis::hil::ReadLines(fw_out);
+  for (const std::string& l : fw_lines) r.fw_out += l + "\n";
+  std::printf("%s (%.1f s wall, time scale %d):\n  LANDING %s\n  BUS %s\n  %s", name.c_str(),
+              static_cast<double>(sc::MonotonicNs() - t0) / 1e9, g_scale, r.landing.c_str(),
+              r.bus.c_str(), r.fw_out.c_str());
+  CHECK(r.plant_rc == 0, "%s: felis plant exit %d", name.c_str(), r.plant_rc);
+  CHECK(r.fw_rc == 0, "%s: felis-fw exit %d", name.c_str(), r.fw_rc);
+  return r;
+}
+
+void TestInProcessCaseLandsOnFeet() {
+  const std::string felis = g_aux + "/felis";
+  const std::string robot = g_aux + "/robot.json", table = g_aux + "/extended.qtab";
+  const std::string out = g_log_dir + "/hil_rt_expected.json";
+  const char* drop[] = {felis.c_str(), "--robot", robot.c_str(), "drop", "--policy", table.c_str(),
+                        "--psi0", kCasePsi0, "--theta0", kCaseTheta0, "--seed", "1", "--json", nullptr};
+  const int rc = felis::hil::Wait(felis::hil::Spawn(drop, out));
+  const std::string j = felis::hil::ReadFirstLine(out);
+  std::printf("IN-PROCESS extended psi0 %s theta0 %s: %s\n", kCasePsi0, kCaseTheta0, j.c_str());
+  CHECK(rc == 0 && j.find("\"on_feet\":true") != std::string::npos,
+        "the committed extended table does not land this case on its feet in-process: choose "
+        "another kCase in %s", __FILE__);
+}
+
+void TestRealTimeLandsOnFeet(const char* name, const std::vector<std::string>& extra) {
+  const Run r = Fly(name, extra);
+  CHECK(r.landing.find("\"on_feet\":true") != std::string::npos, "%s: not on its feet", name);
+  CHECK(r.bus.find("\"rtt_us\"") != std::string::npos, "%s: no round-trip figures", name);
+  CHECK(r.fw_out.find("FAULT") == std::string::npos, "%s: felis-fw faulted", name);
+}
+
+// Silences a device at 0.2 s (held phase) and stops at 0.6 s plant time.
+void TestSilence(const char* name, bool imu, int servo) {
+  std::vector<std::string> extra = {"--silence-at-s", "0.2", "--max-time-s", "0.6"};
+  if (imu) {
+    extra.push_back("--silence-imu");
+  } else {
+    extra.insert(extra.end(), {"--silence-servo", std::to_string(servo)});
+  }
+  const Run r = Fly(name, extra);
+  const double timeout_ms = imu ? kImuTimeoutMs : kServoTimeoutMs;
+  const uint8_t bit = imu ? can::kFaultImuStale
+                          : (servo == 1 ? can::kFaultServo1Stale : can::kFaultServo2Stale);
+  // From the plant's log: the device's last frame, the first telemetry status with the fault,
+  // then the commands on the bus.
+  const sc::BoardConfig cfg;
+  int64_t last_device_us = -1, fault_us = -1;
+  int safe[2] = {0, 0}, unsafe_after = 0;
+  for (const LogFrame& f : ReadCandump(r.plant_log)) {
+    if (fault_us < 0) {
+      const bool device = imu ? f.frame.id == can::kImuAccelId
+                              : (f.frame.id == can::kMitMasterId && f.frame.data[0] == servo);
+      if (device) last_device_us = f.t_us;
+      can::TelemetryStatus st;
+      if (f.frame.id == can::kTelemetryStatusId && can::Decode(f.frame, &st) == can::Status::kOk &&
+          (st.fault_flags & bit) != 0) {
+        fault_us = f.t_us;
+      }
+      continue;
+    }
+    if (f.frame.id != 1 && f.frame.id != 2) continue;
+    can::MitCommand c;
+    can::MitSpecial sp;
+    if (can::DecodeMitCommand(cfg.motors[f.frame.id - 1], f.frame, &c, &sp) != can::Status::kOk)
+      continue;
+    // Safe: v_des 0 within half an LSB (32 rad/s / 4095), kp 0, damped.
+    if (std::abs(c.velocity_urad_s) <= 4000 && c.kp_unm_per_rad == 0 && c.kd_unm_s_per_rad > 0) {
+      ++safe[f.frame.id - 1];
+    } else {
+      ++unsafe_after;
+    }
+  }
+  CHECK(last_device_us > 0 && fault_us > 0, "%s: no device frame or no fault in the log", name);
+  const double after_ms = static_cast<double>(fault_us - last_device_us) / 1e3 / g_scale;
+  std::printf("%s: fault in telemetry %.1f ms (plant time) after the last frame, watchdog %.0f ms; "
+              "then %d + %d safe commands, %d others\n",
+              name, after_ms, timeout_ms, safe[0], safe[1], unsafe_after);
+  CHECK(after_ms >= timeout_ms - 1 && after_ms <= timeout_ms + kFaultSlackMs,
+        "%s: fault %.1f ms after the last frame (watchdog %.0f ms)", name, after_ms, timeout_ms);
+  CHECK(safe[0] >= 2 && safe[1] >= 2 && unsafe_after == 0,
+        "%s: after the fault %d/%d safe commands, %d others", name, safe[0], safe[1], unsafe_after);
+  // felis-fw's own account (firmware time): fault minus the watchdog's last feed.
+  unsigned flags = 0, at = 0, last_imu = 0, last1 = 0, last2 = 0;
+  const size_t p = r.fw_out.find("FAULT");
+  CHECK(p != std::string::npos &&
+            std::sscanf(r.fw_out.c_str() + p, "FAULT 0x%X at %u us; last IMU sample %u us, last replies %u %u",
+                        &flags, &at, &last_imu, &last1, &last2) == 5,
+        "%s: felis-fw reported no fault", name);
+  const unsigned fed = imu ? last_imu : (servo == 1 ? last1 : last2);
+  const double fw_ms = (static_cast<double>(at) - fed) / 1e3;
+  CHECK((flags & bit) != 0 && fw_ms > timeout_ms && fw_ms <= timeout_ms + kFaultSlackMs,
+        "%s: felis-fw fault 0x%X %.1f ms after the last feed", name, flags, fw_ms);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  felis::hil::ParseArgs(argc, argv);
+  if (const char* env = std::getenv("FELIS_HIL_AUX")) g_aux = env;
+  if (const char* env = std::getenv("FELIS_HIL_TIME_SCALE")) g_scale = std::atoi(env);
+  TestInProcessCaseLandsOnFeet();
+  TestRealTimeLandsOnFeet("hil_rt", {});
+  TestRealTimeLandsOnFeet("hil_rt_loss5", {"--drop-fraction", "0.05"});
+  TestSilence("hil_rt_silence_servo2", false, 2);
+  TestSilence("hil_rt_silence_imu", true, 0);
+  return felis::hil::Finish("HIL_REALTIME");
+}

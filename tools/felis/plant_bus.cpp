@@ -1,0 +1,144 @@
+// SPDX-License-Identifier: MIT
+#include "plant_bus.hpp"
+
+#include <poll.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "felis/can/ids.hpp"
+#include "felis/hal/socketcan/board.hpp"
+
+namespace felis::tools {
+namespace {
+
+namespace sc = hal::socketcan;
+
+// SplitMix64 (Steele, Lea, Flood 2014): a well-mixed 64-bit hash of one word.
+uint64_t SplitMix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t i = static_cast<size_t>(std::ceil(p * static_cast<double>(v.size()))) - 1;
+  return v[std::min(i, v.size() - 1)];
+}
+
+}  // namespace
+
+PlantBus::PlantBus(const std::string& iface, const std::string& log_path,
+                   const FaultOptions& faults)
+    : faults_(faults) {
+  const sc::BoardConfig cfg;  // servo node ids the controller also uses
+  if (!socket_.Open(iface, {{cfg.motors[0].node_id},
+                            {cfg.motors[1].node_id},
+                            {can::kTelemetryStatusId, 0x7FC},  // 0x100..0x103
+                            {can::kLockstepDoneId},
+                            {can::kLockstepControlId}})) {
+    throw std::runtime_error("plant: " + socket_.error());
+  }
+  if (!log_path.empty() && !log_.Open(log_path, iface))
+    throw std::runtime_error(log_path + ": cannot write the candump log");
+}
+
+bool PlantBus::Write(const can::Frame& f) {
+  if (socket_.Send(f) != sc::SendResult::kOk) {
+    ++counters_.send_failed;
+    return false;
+  }
+  const int64_t now = sc::RealtimeNs();
+  if (log_.is_open()) log_.Log(now, f);
+  ++counters_.sent;
+  if (f.id == can::kImuAccelId) imu_write_ns_[imu_writes_++ % kImuRing] = now;
+  return true;
+}
+
+bool PlantBus::SendDevice(const can::Frame& f, uint64_t stream_index, bool silenced) {
+  if (silenced) {
+    ++counters_.silenced;
+    return false;
+  }
+  if (faults_.drop_fraction > 0.0) {
+    const uint64_t h = SplitMix64(SplitMix64(faults_.seed ^ 0xD509F4A3C1E2B6A7ULL) ^
+                                  (uint64_t{f.id} << 48) ^ stream_index);
+    // Top 53 bits as a uniform double in [0, 1).
+    if (static_cast<double>(h >> 11) * 0x1.0p-53 < faults_.drop_fraction) {
+      ++counters_.dropped;
+      return false;
+    }
+  }
+  if (faults_.latency_ms > 0.0) {
+    queue_.push_back({sc::MonotonicNs() + static_cast<int64_t>(faults_.latency_ms * 1e6), f});
+    return true;
+  }
+  return Write(f);
+}
+
+bool PlantBus::SendControl(const can::Frame& f) { return Write(f); }
+
+void PlantBus::Pump(int64_t now_ns) {
+  while (!queue_.empty() && queue_.front().due_ns <= now_ns) {
+    Write(queue_.front().frame);
+    queue_.pop_front();
+  }
+}
+
+bool PlantBus::Receive(can::Frame* f, int64_t* rx_realtime_ns, int64_t timeout_ns) {
+  if (timeout_ns > 0 && socket_.fd() >= 0) {
+    pollfd p{socket_.fd(), POLLIN, 0};
+    const timespec ts{static_cast<time_t>(timeout_ns / 1000000000),
+                      static_cast<long>(timeout_ns % 1000000000)};
+    if (ppoll(&p, 1, &ts, nullptr) <= 0) return false;
+  }
+  if (socket_.Receive(f, rx_realtime_ns, 0) != sc::RecvResult::kFrame) return false;
+  if (log_.is_open()) log_.Log(*rx_realtime_ns, *f);
+  ++counters_.received;
+  return true;
+}
+
+void PlantBus::NoteCommand(int64_t rx_realtime_ns) {
+  // Walk back from the newest write to the latest one at or before the command's rx time.
+  for (uint64_t i = imu_writes_; i > imu_sampled_ && i + kImuRing > imu_writes_; --i) {
+    const int64_t w = imu_write_ns_[(i - 1) % kImuRing];
+    if (w <= rx_realtime_ns) {
+      imu_sampled_ = i;
+      rtt_us_.push_back(static_cast<double>(rx_realtime_ns - w) / 1e3);
+      return;
+    }
+  }
+}
+
+nlohmann::json PlantBus::Report() const {
+  const BusCounters& c = counters_;
+  nlohmann::json j = {{"frames_sent", c.sent},
+                      {"frames_received", c.received},
+                      {"frames_dropped", c.dropped},
+                      {"frames_silenced", c.silenced},
+                      {"frames_send_failed", c.send_failed},
+                      {"imu_samples_sent", c.imu_samples},
+                      {"replies_sent", c.replies},
+                      {"commands_received", c.commands},
+                      {"telemetry_received", c.telemetry},
+                      {"socket_rx_overflows", socket_.stats().rx_overflows}};
+  if (!rtt_us_.empty()) {
+    j["rtt_us"] = {
+        {"what",
+         "wall us from the plant's write of IMU sample k (accel frame) to the kernel rx time, "
+         "at the plant, of the first MIT command after it; one sample per command burst "
+         "(every 20 ms); includes the controller's wait for its next 1 kHz tick"},
+        {"n", rtt_us_.size()},
+        {"median", Percentile(rtt_us_, 0.5)},
+        {"p99", Percentile(rtt_us_, 0.99)},
+        {"max", Percentile(rtt_us_, 1.0)}};
+  }
+  return j;
+}
+
+}  // namespace felis::tools

@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: MIT
+// The bus of `felis plant --can`: one CAN_RAW socket, every frame logged (candump -L), with the
+// plant's fault injection on its outgoing device frames (IMU, MIT replies): a deterministic
+// drop fraction, an added latency and silencing are applied here, counted, and reported in the
+// plant's JSON (PlantBus::Report). Lockstep frames (SYNC, CONTROL) are never dropped or delayed.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "felis/can/frame.hpp"
+#include "felis/hal/socketcan/can_socket.hpp"
+#include "felis/hal/socketcan/candump_log.hpp"
+
+namespace felis::tools {
+
+struct FaultOptions {
+  double drop_fraction = 0.0;  // of the outgoing device frames, in [0, 1)
+  double latency_ms = 0.0;     // added to every outgoing device frame (real time only)
+  int silence_servo = 0;       // 1 or 2: that servo stops replying at silence_at_s; 0 = none
+  bool silence_imu = false;    // the IMU stops sending at silence_at_s
+  double silence_at_s = -1.0;  // plant time, s
+  uint64_t seed = 1;
+};
+
+// Counters of one run (plant side).
+struct BusCounters {
+  uint64_t sent = 0;         // frames written to the socket
+  uint64_t received = 0;     // frames read from the socket (controller frames)
+  uint64_t dropped = 0;      // device frames dropped by --drop-fraction
+  uint64_t silenced = 0;     // device frames not sent because the device is silenced
+  uint64_t send_failed = 0;  // socket refused (ENOBUFS budget exhausted, interface down)
+  uint64_t imu_samples = 0, replies = 0, commands = 0, telemetry = 0, other = 0;
+};
+
+class PlantBus {
+ public:
+  // Throws std::runtime_error when the socket or the log cannot be opened.
+  PlantBus(const std::string& iface, const std::string& log_path, const FaultOptions& faults);
+
+  // A device frame (IMU, reply): dropped with probability drop_fraction, decided by a hash of
+  // (seed, id, stream_index) so that the same frames drop whatever the interleaving; else
+  // sent now, or queued latency_ms late. Returns true if it was sent or queued.
+  bool SendDevice(const can::Frame& f, uint64_t stream_index, bool silenced);
+  // A protocol frame (SYNC, CONTROL): sent at once. Returns false if the socket refused it.
+  bool SendControl(const can::Frame& f);
+  // Sends the queued (delayed) frames that are due at `now_ns` (CLOCK_MONOTONIC).
+  void Pump(int64_t now_ns);
+  int64_t next_due_ns() const { return queue_.empty() ? INT64_MAX : queue_.front().due_ns; }
+  bool queue_empty() const { return queue_.empty(); }
+  // Waits up to `timeout_ns` for a frame (ns resolution, ppoll); *rx_realtime_ns is the
+  // kernel receive time (CLOCK_REALTIME).
+  bool Receive(can::Frame* f, int64_t* rx_realtime_ns, int64_t timeout_ns);
+
+  // Round-trip samples (real time): call with the kernel rx time of every MIT command. The
+  // latest IMU accel frame written before that rx time gives one sample (rx - write, us) the
+  // first time a command follows it; a command that arrived while the plant was busy is
+  // matched by its kernel timestamp, not by when it was read.
+  void NoteCommand(int64_t rx_realtime_ns);
+  BusCounters& counters() { return counters_; }
+  nlohmann::json Report() const;
+
+ private:
+  bool Write(const can::Frame& f);
+  struct Queued {
+    int64_t due_ns;
+    can::Frame frame;
+  };
+  hal::socketcan::CanSocket socket_;
+  hal::socketcan::CandumpLogger log_;
+  FaultOptions faults_;
+  BusCounters counters_;
+  std::deque<Queued> queue_;
+  // CLOCK_REALTIME of the latest IMU accel frame writes (ring), and how many were written.
+  static constexpr int kImuRing = 256;
+  int64_t imu_write_ns_[kImuRing] = {};
+  uint64_t imu_writes_ = 0, imu_sampled_ = 0;  // imu_sampled_: 1 + index of the last sampled
+  std::vector<double> rtt_us_;
+};
+
+}  // namespace felis::tools
