@@ -12,8 +12,9 @@ uint16_t QuantizeDim(const StateDim& d, int32_t value) {
   }
   const int64_t off = int64_t{value} - int64_t{d.lo};
   if (off < 0) return 0;
-  const int64_t bin = off / int64_t{d.width};
-  return static_cast<uint16_t>(bin >= d.bins ? d.bins - 1 : bin);
+  // 0 <= off < 2^32: a 32-bit division (one UDIV on Cortex-M, not a 64-bit library call).
+  const uint32_t bin = static_cast<uint32_t>(off) / d.width;
+  return static_cast<uint16_t>(bin >= d.bins ? d.bins - 1u : bin);
 }
 
 uint32_t StateIndex(const StateSpace& s, const FeatureVector& f) {

@@ -119,6 +119,21 @@ TEST(ExactnessTest, RoundShiftRightMatchesTheSignSplitForm) {
   }
 }
 
+TEST(ExactnessTest, NonWrappingQuantizerMatchesTheInt64Division) {
+  std::mt19937_64 rng(16);
+  for (int i = 0; i < 200000; ++i) {
+    StateDim d;
+    d.wrap = false;
+    d.bins = static_cast<uint16_t>(2 + rng() % 64);
+    d.lo = static_cast<int32_t>(static_cast<uint32_t>(rng()));
+    d.width = 1 + static_cast<uint32_t>(rng() >> (32 + rng() % 32));
+    const int32_t v = static_cast<int32_t>(static_cast<uint32_t>(rng()));
+    const int64_t off = int64_t{v} - int64_t{d.lo};
+    const int64_t bin = off < 0 ? 0 : off / int64_t{d.width};
+    ASSERT_EQ(QuantizeDim(d, v), bin >= d.bins ? d.bins - 1 : bin) << v << " " << d.lo;
+  }
+}
+
 TEST(ExactnessTest, Isqrt64IsExactAroundPerfectSquares) {
   std::mt19937_64 rng(13);
   auto check = [](uint64_t x) {
