@@ -39,9 +39,10 @@ add_test(NAME hil_vcan
                  --aux $<TARGET_FILE:felis> --aux ${hil_aux_dir}/robot.json
                  --aux ${hil_aux_dir}/paper.qtab --aux ${hil_aux_dir}/extended.qtab
                  -- $<TARGET_FILE:hil_socketcan_test> $<TARGET_FILE:hil_lockstep_test>
-                    $<TARGET_FILE:hil_fall_test>)
-set_tests_properties(hil_vcan PROPERTIES LABELS hil TIMEOUT 240
-                     ENVIRONMENT "FELIS_DBC=${PROJECT_SOURCE_DIR}/dbc/felis.dbc")
+                    $<TARGET_FILE:hil_fall_test> $<TARGET_FILE:hil_realtime_test>)
+# The real-time runs slow down with the host's load (hil_realtime_test.cpp): room for that.
+set_tests_properties(hil_vcan PROPERTIES LABELS hil TIMEOUT 300
+                     ENVIRONMENT "FELIS_DBC=${PROJECT_SOURCE_DIR}/dbc/felis.dbc;QEMU_TIMEOUT_S=240")
 
 # The harness must fail loudly when the VM cannot start (here: an empty "kernel"), never skip.
 add_test(NAME hil_vcan_vm_failure_is_loud

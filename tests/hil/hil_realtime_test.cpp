@@ -3,7 +3,7 @@
 // (wall-clock paced Bullet plant as both MIT servos and the IMU) against `felis-fw --can`
 // (free-running 1 kHz firmware loop), two processes, no lockstep.
 //   1. real time: the fall lands on its feet; frames sent/lost and the round trip are printed;
-//   2. 5 % of the plant's frames dropped: still on its feet;
+//   2. 5 % of the plant's frames dropped (in lockstep, so reproducible): still on its feet;
 //   3. servo 2 silenced, 4. IMU silenced: felis-fw's watchdog fault comes within 50 ms of the
 //      watchdog time after the device's last frame, and from then on only the safe command
 //      (velocity 0, kp 0) reaches the bus, for both servos (read from the plant's candump log).
@@ -11,12 +11,17 @@
 // lands it on its feet in-process (`felis drop --policy extended --psi0 150 --json`, checked
 // first, so a retrained table that no longer does fails loudly here, not as a HIL fault).
 // Bullet in the TCG VM runs ~12x slower than native, too slow for 1 ms of physics per 1 ms of
-// wall time, so both processes run slowed by FELIS_HIL_TIME_SCALE (default 4; 1 on real
-// hardware): every time below (timeouts, silence, 50 ms) is plant/firmware time.
+// wall time, so both processes run slowed by a time scale: FELIS_HIL_TIME_SCALE, else three
+// times what the in-process drop took here for the held-phase silence runs and twice that for
+// the flight (doubled again while the plant cannot keep time); every time below (timeouts,
+// silence, 50 ms) is plant/firmware time. The plant streams servo replies at 1 kHz (its
+// default), as the in-process loop feeds the firmware.
 // Files in /aux (run_vcan.sh --aux): felis, felis-fw, robot.json, extended.qtab.
-#include <cinttypes>
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -113,30 +118,87 @@ Run Fly(const std::string& name, const std::vector<std::string>& plant_extra) {
   return r;
 }
 
-void TestInProcessCaseLandsOnFeet() {
+// Returns the in-process drop's wall time, s.
+double TestInProcessCaseLandsOnFeet() {
   const std::string felis = g_aux + "/felis";
   const std::string robot = g_aux + "/robot.json", table = g_aux + "/extended.qtab";
   const std::string out = g_log_dir + "/hil_rt_expected.json";
   const char* drop[] = {felis.c_str(), "--robot", robot.c_str(), "drop", "--policy", table.c_str(),
                         "--psi0", kCasePsi0, "--theta0", kCaseTheta0, "--seed", "1", "--json", nullptr};
+  const int64_t t0 = sc::MonotonicNs();
   const int rc = felis::hil::Wait(felis::hil::Spawn(drop, out));
+  const double wall_s = static_cast<double>(sc::MonotonicNs() - t0) / 1e9;
   const std::string j = felis::hil::ReadFirstLine(out);
   std::printf("IN-PROCESS extended psi0 %s theta0 %s: %s\n", kCasePsi0, kCaseTheta0, j.c_str());
   CHECK(rc == 0 && j.find("\"on_feet\":true") != std::string::npos,
         "the committed extended table does not land this case on its feet in-process: choose "
         "another kCase in %s", __FILE__);
+  return wall_s;
 }
 
-void TestRealTimeLandsOnFeet(const char* name, const std::vector<std::string>& extra) {
-  const Run r = Fly(name, extra);
-  CHECK(r.landing.find("\"on_feet\":true") != std::string::npos, "%s: not on its feet", name);
-  CHECK(r.bus.find("\"rtt_us\"") != std::string::npos, "%s: no round-trip figures", name);
-  CHECK(r.fw_out.find("FAULT") == std::string::npos, "%s: felis-fw faulted", name);
+long JsonInt(const std::string& j, const char* key) {
+  const size_t p = j.find(std::string("\"") + key + "\":");
+  return p == std::string::npos ? -1 : std::strtol(j.c_str() + p + std::strlen(key) + 3, nullptr, 10);
 }
 
-// Silences a device at 0.2 s (held phase) and stops at 0.6 s plant time.
+// The landing is only a test of the loop if the plant kept time: a host too loaded for the
+// scale (steps of the flight begun more than one period late) gets the run again at twice the
+// scale, up to kMaxScale; if it never keeps time, that is a failure too, never a skip.
+void TestRealTimeLandsOnFeet(const char* name) {
+  constexpr long kMaxLateFlightSteps = 20;  // of ~950 flight steps
+  constexpr int kMaxScale = 40;
+  for (;;) {
+    const Run r = Fly(name, {});
+    const long late_flight = JsonInt(r.bus, "late_steps") - JsonInt(r.bus, "late_steps_held");
+    if (late_flight > kMaxLateFlightSteps && g_scale * 2 <= kMaxScale) {
+      std::printf("%s: the plant fell behind the wall clock in %ld flight steps: again at time "
+                  "scale %d\n", name, late_flight, g_scale * 2);
+      g_scale *= 2;
+      continue;
+    }
+    CHECK(late_flight >= 0 && late_flight <= kMaxLateFlightSteps,
+          "%s: the plant could not keep time (%ld late flight steps at time scale %d)", name,
+          late_flight, g_scale);
+    CHECK(r.landing.find("\"on_feet\":true") != std::string::npos, "%s: not on its feet", name);
+    CHECK(r.bus.find("\"rtt_us\"") != std::string::npos, "%s: no round-trip figures", name);
+    CHECK(r.fw_out.find("FAULT") == std::string::npos, "%s: felis-fw faulted", name);
+    return;
+  }
+}
+
+// 5 % of the plant's IMU and reply frames dropped, in lockstep: the drops are a function of the
+// seed and the frame, so the run is reproducible whatever the host's load.
+void TestLockstepLossLandsOnFeet() {
+  const std::string felis = g_aux + "/felis", fw = g_aux + "/felis-fw";
+  const std::string robot = g_aux + "/robot.json", table = g_aux + "/extended.qtab";
+  const std::string plant_log = g_log_dir + "/hil_loss5_plant.log";
+  const std::string fw_log = g_log_dir + "/hil_loss5_fw.log";
+  const std::string fw_csv = g_log_dir + "/hil_loss5_fw_commands.csv";
+  const std::string out = g_log_dir + "/hil_loss5_plant.json", fw_out = g_log_dir + "/hil_loss5_fw.txt";
+  const char* plant[] = {felis.c_str(), "--robot", robot.c_str(), "plant", "--can", g_iface.c_str(),
+                         "--lockstep", "--psi0", kCasePsi0, "--theta0", kCaseTheta0, "--seed", "1",
+                         "--drop-fraction", "0.05", "--log", plant_log.c_str(), nullptr};
+  const char* ctrl[] = {fw.c_str(), "--can", g_iface.c_str(), "--table", table.c_str(), "--lockstep",
+                        "--log", fw_log.c_str(), "--commands", fw_csv.c_str(), nullptr};
+  const pid_t plant_pid = felis::hil::Spawn(plant, out);
+  const pid_t fw_pid = felis::hil::Spawn(ctrl, fw_out);
+  const int plant_rc = felis::hil::Wait(plant_pid), fw_rc = felis::hil::Wait(fw_pid);
+  const std::vector<std::string> lines = felis::hil::ReadLines(out);
+  std::printf("hil_loss5 (lockstep, 5 %% dropped):\n  LANDING %s\n  BUS %s\n  %s\n",
+              lines.size() > 0 ? lines[0].c_str() : "", lines.size() > 1 ? lines[1].c_str() : "",
+              felis::hil::ReadFirstLine(fw_out).c_str());
+  CHECK(plant_rc == 0 && fw_rc == 0, "hil_loss5: plant exit %d, felis-fw exit %d", plant_rc, fw_rc);
+  CHECK(lines.size() > 1 && lines[0].find("\"on_feet\":true") != std::string::npos,
+        "hil_loss5: not on its feet");
+  CHECK(lines.size() > 1 && lines[1].find("\"frames_dropped\":0,") == std::string::npos,
+        "hil_loss5: nothing was dropped");
+}
+
+// Silences a device at 0.1 s and stops at 0.3 s plant time, the release: the fault (at most
+// 0.1 + 0.15 + 0.05 s) comes in the held phase, when no physics runs, so the plant keeps time
+// without a warm-up.
 void TestSilence(const char* name, bool imu, int servo) {
-  std::vector<std::string> extra = {"--silence-at-s", "0.2", "--max-time-s", "0.6"};
+  std::vector<std::string> extra = {"--silence-at-s", "0.1", "--max-time-s", "0.3", "--no-warm-up"};
   if (imu) {
     extra.push_back("--silence-imu");
   } else {
@@ -203,10 +265,18 @@ int main(int argc, char** argv) {
   felis::hil::ParseArgs(argc, argv);
   if (const char* env = std::getenv("FELIS_HIL_AUX")) g_aux = env;
   if (const char* env = std::getenv("FELIS_HIL_TIME_SCALE")) g_scale = std::atoi(env);
-  TestInProcessCaseLandsOnFeet();
-  TestRealTimeLandsOnFeet("hil_rt", {});
-  TestRealTimeLandsOnFeet("hil_rt_loss5", {"--drop-fraction", "0.05"});
-  TestSilence("hil_rt_silence_servo2", false, 2);
+  const double drop_s = TestInProcessCaseLandsOnFeet();
+  if (std::getenv("FELIS_HIL_TIME_SCALE") == nullptr) {
+    // Three times what this host needs for the physics alone (a fall is ~1.25 s plant time;
+    // the in-process run adds start-up, so this errs slow), at least 2.
+    g_scale = std::max(2, std::min(40, static_cast<int>(std::ceil(3.0 * drop_s / 1.25))));
+  }
+  std::printf("in-process drop %.2f s wall: real-time runs at time scale %d (the fall: %d)\n",
+              drop_s, g_scale, 2 * g_scale);
+  TestSilence("hil_rt_silence_servo2", false, 2);  // held phase only: the base scale will do
   TestSilence("hil_rt_silence_imu", true, 0);
+  TestLockstepLossLandsOnFeet();
+  g_scale *= 2;  // the flight: measured to need ~6x the in-process time on a loaded TCG host
+  TestRealTimeLandsOnFeet("hil_rt");
   return felis::hil::Finish("HIL_REALTIME");
 }

@@ -53,6 +53,11 @@ Runner AddPlantCommand(CLI::App& app, const CommonOptions& common) {
                  "--time-scale); for hosts too slow for the physics at 1x")
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
+  app.add_option("--reply-rate-hz", o->reply_rate_hz,
+                 "real time: servo replies streamed at this rate (a divisor of 1000: like the "
+                 "in-process loop); 0 = a reply only to each command, as a bare MIT servo")
+      ->capture_default_str()
+      ->check(CLI::IsMember({0, 1, 2, 4, 5, 8, 10, 20, 25, 40, 50, 100, 125, 200, 250, 500, 1000}));
   app.add_flag_callback("--no-warm-up", [o]() { o->warm_up = false; },
                "real time: skip the throwaway drop flown before the clock starts (it lets a "
                "code-translating host such as QEMU TCG translate the physics first)");

@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
 // `felis plant --can IFACE` in real time: the wall clock (CLOCK_MONOTONIC) paces the plant.
 // Step k is due at t0 + k * 1 ms * time_scale: the plant sends IMU sample k (gyro + accel, seq
-// k) then advances the physics one 1 ms IMU period. Between steps it receives: every MIT
-// command is applied at once (it takes effect from the next physics step, <= 1 ms later, as
-// the plant steps in 1 ms periods) and answered at once with that servo's MIT reply, as a real
-// MIT servo does; the servo model zeroes a command older than servo.command_timeout_s (plant
+// k) and, every 1000 / --reply-rate-hz steps, both servos' MIT replies (default every step,
+// as the in-process loop feeds the firmware), then advances the physics one 1 ms IMU period.
+// Between steps it receives: every MIT command is applied at once (it takes effect from the
+// next physics step, <= 1 ms later, as the plant steps in 1 ms periods); with
+// --reply-rate-hz 0 each command is answered at once with that servo's reply, as a bare MIT
+// servo does. The servo model zeroes a command older than servo.command_timeout_s (plant
 // time). A late step (the physics fell behind the wall clock) runs at once and is counted;
 // the plant then catches up. Fault injection (PlantBus) applies to the IMU and reply frames.
 // After the drop (or --max-time-s) the plant sends CONTROL end, which stops felis-fw.
@@ -50,6 +52,9 @@ class RealTimePlant {
         if (plant_.phase() == sim::Phase::kHeld) ++late_held;
       }
       SendImu(k);
+      if (o_.reply_rate_hz > 0 && k % static_cast<uint32_t>(1000 / o_.reply_rate_hz) == 0) {
+        for (int j = 0; j < fw::kNumServos; ++j) Reply(j);
+      }
       plant_.StepImuPeriod();
     }
     const int64_t t_end = sc::MonotonicNs();
@@ -59,6 +64,7 @@ class RealTimePlant {
     run.bus = bus_->Report();
     run.bus["mode"] = "real time";
     run.bus["time_scale"] = o_.time_scale;
+    run.bus["reply_rate_hz"] = o_.reply_rate_hz;
     run.bus["plant_time_s"] = plant_.time_s();
     run.bus["wall_time_s"] = static_cast<double>(t_end - t0) / 1e9;
     run.bus["late_steps"] = late_steps;  // began more than one step period after their time
@@ -118,10 +124,10 @@ class RealTimePlant {
           bus_->NoteCommand(rx_ns);
           plant_.SetServoCommand(static_cast<int>(m.motor_index),
                                  sc::VelocityFromCommand(m.mit_command));
-          Reply(static_cast<int>(m.motor_index));
+          if (o_.reply_rate_hz == 0) Reply(static_cast<int>(m.motor_index));
           break;
         case can::Kind::kMitSpecial:  // enter / exit motor mode, set zero: a servo answers too
-          Reply(static_cast<int>(m.motor_index));
+          if (o_.reply_rate_hz == 0) Reply(static_cast<int>(m.motor_index));
           break;
         case can::Kind::kTelemetryStatus:
         case can::Kind::kTelemetryAttitude:

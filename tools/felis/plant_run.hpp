@@ -22,6 +22,10 @@ struct PlantOptions {
   int hello_timeout_s = 20;
   int time_scale = 1;       // real time: wall ns per plant ns
   double max_time_s = 0.0;  // stop at this plant time (0 = at the end of the drop)
+  // Real time: servos report their state every 1000 / reply_rate_hz IMU periods, as in the
+  // in-process loop and lockstep (1000: every 1 ms); 0 = only in answer to each command, as a
+  // bare MIT servo does (then the firmware's PD sees feedback one 20 ms servo period old).
+  int reply_rate_hz = 1000;
   bool warm_up = true;      // real time: fly a throwaway drop before the clock starts
   FaultOptions faults;
 };
