@@ -12,6 +12,9 @@ add_executable(felis
   felis/initial_conditions.cpp
   felis/cmd_plan.cpp
   felis/cmd_plant.cpp
+  felis/plant_bus.cpp
+  felis/plant_lockstep.cpp
+  felis/plant_realtime.cpp
   felis/checkpoint.cpp
   felis/progress.cpp
   felis/cmd_demo.cpp
