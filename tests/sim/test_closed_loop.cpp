@@ -85,9 +85,7 @@ TEST(Sarsa, SameSeedSameTableWhateverTheThreadCount) {
   while (!two.finished()) two.RunRound(2);
   EXPECT_EQ(one.q().q, two.q().q);
   EXPECT_EQ(one.ExportTable(), two.ExportTable());
-  double touched = 0;
-  for (double v : one.q().q) touched += std::abs(v);
-  EXPECT_GT(touched, 0.0);  // it learnt something
+  EXPECT_NE(one.q().q, MakeTrainer(SmallConfig()).q().q);  // it learnt something
   SarsaConfig other = SmallConfig();
   other.seed = 43;
   Trainer three = MakeTrainer(other);

@@ -17,6 +17,7 @@
 #include "demo_data.hpp"
 #include "demo_serve.hpp"
 #include "felis/sim/policy_file.hpp"
+#include "felis/sim/variation.hpp"
 #include "progress.hpp"
 
 #ifndef FELIS_REPORT_DIR
@@ -32,6 +33,7 @@ struct DemoOptions {
   std::string policy = "paper", out_dir = "out/demo";
   double psi0_deg = 180.0, theta0_deg = 0.0;
   uint64_t seed = 1;
+  std::string noise = "off";
   int serve_port = -1;  // < 0: do not serve
   int threads = 0;
 };
@@ -168,7 +170,8 @@ std::string UtcNow() {
 }
 
 int RunDemo(const CommonOptions& common, const DemoOptions& o) {
-  const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
+  const sim::RobotParams loaded = sim::LoadRobotParams(common.robot_params_path);
+  const sim::RobotParams params = o.noise == "on" ? loaded : sim::WithoutSensorNoise(loaded);
   const ReportSources src = LoadReportSources();  // fail before the long steps
   const sim::Policy flown = sim::LoadPolicy(o.policy, params);
   const int threads = o.threads > 0
@@ -183,6 +186,7 @@ int RunDemo(const CommonOptions& common, const DemoOptions& o) {
                   {"psi0_deg", o.psi0_deg},
                   {"theta0_deg", o.theta0_deg},
                   {"seed", o.seed},
+                  {"sensor_noise", o.noise == "on"},
                   {"gravity_m_s2", params.drop.gravity_m_s2},
                   {"height_m", params.drop.height_m},
                   {"hold_s", params.drop.hold_s},
@@ -284,6 +288,10 @@ Runner AddDemoCommand(CLI::App& app, const CommonOptions& common) {
       ->check(CLI::Range(-90.0, 90.0));
   app.add_option("--seed", o->seed, "seed of the replayed drop's IMU bias and noise")
       ->capture_default_str();
+  app.add_option("--noise", o->noise,
+                 "IMU noise and bias in every flight (off: an ideal IMU, the paper's simulator)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--threads", o->threads, "worker threads for the grid (default: all cores)")
       ->check(CLI::Range(0, 256));
   return [&common, o]() { return RunDemo(common, *o); };

@@ -72,7 +72,7 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
                  "sensor noise, 10 % robot randomization")
       ->capture_default_str()
       ->check(CLI::IsMember({"paper", "extended"}));
-  app.add_option("--episodes", o->episodes, "episodes to train (default 6000)")
+  app.add_option("--episodes", o->episodes, "episodes to train (default 5000)")
       ->check(CLI::Range(1, 10000000));
   app.add_option("--seed", o->seed, "training seed")->capture_default_str();
   app.add_option("--threads", o->threads,

@@ -26,7 +26,8 @@ function renderMeta() {
     `Drop from psi0 = ${m.psi0_deg}°, theta0 = ${m.theta0_deg}°, ${m.height_m} m, ` +
     `g = ${m.gravity_m_s2.toFixed(3)} m/s² (g/4), held ${m.hold_s} s then released; ` +
     `PD Kp = ${m.kp_per_s}, Kd = ${m.kd}; action levels ${m.action_levels_deg.join(', ')}° per servo. ` +
-    `Learned robot: the firmware controller flying ${m.policy_origin} (IMU seed ${m.seed}). ` +
+    `Learned robot: the firmware controller flying ${m.policy_origin} ` +
+    (m.sensor_noise ? `(IMU noise and bias, seed ${m.seed}). ` : '(ideal IMU, as the paper\'s simulator). ') +
     `Generated ${m.generated}.`;
   $('three-version').textContent = `r${String(window.FELIS_LIBS.three_version).split('.')[1]}`;
   const legend = $('legend');

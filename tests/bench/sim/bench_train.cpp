@@ -31,3 +31,4 @@ BENCHMARK(ExtendedEpisodes)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMil
 
 }  // namespace
 }  // namespace felis::sim
+BENCHMARK_MAIN();

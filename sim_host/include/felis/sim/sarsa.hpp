@@ -20,17 +20,20 @@
 
 namespace felis::sim {
 
+// The defaults are the recipe of the committed paper-mode policy (config/policies/README.md):
+// greedy Sarsa (epsilon 0) explores by optimism alone; in the paper's noise-free, deterministic
+// fall, alpha = 1 makes each entry the value of what last followed it.
 struct SarsaConfig {
-  double alpha = 0.1;          // step size
-  double gamma = 0.98;         // discount per policy period (0.1 s)
+  double alpha = 1.0;          // step size
+  double gamma = 1.0;          // discount per policy period (0.1 s)
   double lambda = 0.0;         // eligibility-trace decay: 0 is one-step Sarsa, 1 Monte Carlo
   bool expected = false;       // Expected Sarsa: bootstrap on the policy's mean, not a' taken
-  double epsilon_start = 0.3;  // exploration, decaying linearly...
-  double epsilon_end = 0.02;   // ...to this at the last episode
-  double q_init = 0.0;         // initial value of every entry (optimism explores)
+  double epsilon_start = 0.0;  // exploration, decaying linearly...
+  double epsilon_end = 0.0;    // ...to this at the last episode
+  double q_init = 1.44;        // initial value of every entry (optimism explores)
   int prior_action = -1;       // if >= 0: starts kPriorBonus above q_init, so unvisited states
                                // command it (the firmware breaks ties by the lowest index)
-  int episodes = 6000;
+  int episodes = 5000;
   int batch = 4;  // episodes per round (see above)
   uint64_t seed = 1;
 };
