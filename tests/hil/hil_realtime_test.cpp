@@ -40,7 +40,7 @@ namespace {
 
 constexpr const char* kCasePsi0 = "150";
 constexpr const char* kCaseTheta0 = "0";
-constexpr int kImuTimeoutMs = 100;    // felis-fw watchdogs in the VM (README: TCG stalls)
+constexpr int kImuTimeoutMs = 100;  // felis-fw watchdogs in the VM (README: TCG stalls)
 constexpr int kServoTimeoutMs = 150;
 constexpr double kFaultSlackMs = 50;  // issue 6: fault within 50 ms of the watchdog time
 std::string g_aux = "/aux";
@@ -66,7 +66,8 @@ std::vector<LogFrame> ReadCandump(const std::string& path) {
     const std::string hex = b.substr(hash + 1);
     f.frame.dlc = static_cast<uint8_t>(hex.size() / 2);
     for (size_t i = 0; i < f.frame.dlc && i < 8; ++i)
-      f.frame.data[i] = static_cast<uint8_t>(std::strtoul(hex.substr(2 * i, 2).c_str(), nullptr, 16));
+      f.frame.data[i] =
+          static_cast<uint8_t>(std::strtoul(hex.substr(2 * i, 2).c_str(), nullptr, 16));
     out.push_back(f);
   }
   return out;
@@ -82,24 +83,40 @@ Run Fly(const std::string& name, const std::vector<std::string>& plant_extra) {
   const std::string felis = g_aux + "/felis", fw = g_aux + "/felis-fw";
   const std::string robot = g_aux + "/robot.json", table = g_aux + "/extended.qtab";
   const std::string scale = std::to_string(g_scale);
-  const std::string imu_to = std::to_string(kImuTimeoutMs), servo_to = std::to_string(kServoTimeoutMs);
+  const std::string imu_to = std::to_string(kImuTimeoutMs),
+                    servo_to = std::to_string(kServoTimeoutMs);
   Run r;
   r.plant_log = g_log_dir + "/" + name + "_plant.log";
   const std::string fw_log = g_log_dir + "/" + name + "_fw.log";
   const std::string fw_csv = g_log_dir + "/" + name + "_fw_commands.csv";
   const std::string plant_out = g_log_dir + "/" + name + "_plant.json";
   const std::string fw_out = g_log_dir + "/" + name + "_fw.txt";
-  std::vector<std::string> pa = {felis, "--robot", robot, "plant", "--can", g_iface,
-                                 "--psi0", kCasePsi0, "--theta0", kCaseTheta0, "--seed", "1",
-                                 "--time-scale", scale, "--log", r.plant_log, "--hello-timeout", "10"};
+  std::vector<std::string> pa = {
+      felis,          "--robot", robot,      "plant",     "--can",           g_iface,
+      "--psi0",       kCasePsi0, "--theta0", kCaseTheta0, "--seed",          "1",
+      "--time-scale", scale,     "--log",    r.plant_log, "--hello-timeout", "10"};
   pa.insert(pa.end(), plant_extra.begin(), plant_extra.end());
   std::vector<const char*> pargv;
   for (const std::string& s : pa) pargv.push_back(s.c_str());
   pargv.push_back(nullptr);
-  const char* fargv[] = {fw.c_str(), "--can", g_iface.c_str(), "--table", table.c_str(),
-                         "--time-scale", scale.c_str(), "--imu-timeout-ms", imu_to.c_str(),
-                         "--servo-timeout-ms", servo_to.c_str(), "--log", fw_log.c_str(),
-                         "--commands", fw_csv.c_str(), "--hello-tries", "100", nullptr};
+  const char* fargv[] = {fw.c_str(),
+                         "--can",
+                         g_iface.c_str(),
+                         "--table",
+                         table.c_str(),
+                         "--time-scale",
+                         scale.c_str(),
+                         "--imu-timeout-ms",
+                         imu_to.c_str(),
+                         "--servo-timeout-ms",
+                         servo_to.c_str(),
+                         "--log",
+                         fw_log.c_str(),
+                         "--commands",
+                         fw_csv.c_str(),
+                         "--hello-tries",
+                         "100",
+                         nullptr};
   const int64_t t0 = sc::MonotonicNs();
   const pid_t plant_pid = felis::hil::Spawn(pargv.data(), plant_out);
   const pid_t fw_pid = felis::hil::Spawn(fargv, fw_out);
@@ -123,8 +140,9 @@ double TestInProcessCaseLandsOnFeet() {
   const std::string felis = g_aux + "/felis";
   const std::string robot = g_aux + "/robot.json", table = g_aux + "/extended.qtab";
   const std::string out = g_log_dir + "/hil_rt_expected.json";
-  const char* drop[] = {felis.c_str(), "--robot", robot.c_str(), "drop", "--policy", table.c_str(),
-                        "--psi0", kCasePsi0, "--theta0", kCaseTheta0, "--seed", "1", "--json", nullptr};
+  const char* drop[] = {felis.c_str(), "--robot", robot.c_str(), "drop",     "--policy",
+                        table.c_str(), "--psi0",  kCasePsi0,     "--theta0", kCaseTheta0,
+                        "--seed",      "1",       "--json",      nullptr};
   const int64_t t0 = sc::MonotonicNs();
   const int rc = felis::hil::Wait(felis::hil::Spawn(drop, out));
   const double wall_s = static_cast<double>(sc::MonotonicNs() - t0) / 1e9;
@@ -132,13 +150,15 @@ double TestInProcessCaseLandsOnFeet() {
   std::printf("IN-PROCESS extended psi0 %s theta0 %s: %s\n", kCasePsi0, kCaseTheta0, j.c_str());
   CHECK(rc == 0 && j.find("\"on_feet\":true") != std::string::npos,
         "the committed extended table does not land this case on its feet in-process: choose "
-        "another kCase in %s", __FILE__);
+        "another kCase in %s",
+        __FILE__);
   return wall_s;
 }
 
 long JsonInt(const std::string& j, const char* key) {
   const size_t p = j.find(std::string("\"") + key + "\":");
-  return p == std::string::npos ? -1 : std::strtol(j.c_str() + p + std::strlen(key) + 3, nullptr, 10);
+  return p == std::string::npos ? -1
+                                : std::strtol(j.c_str() + p + std::strlen(key) + 3, nullptr, 10);
 }
 
 // The landing is only a test of the loop if the plant kept time: a host too loaded for the
@@ -151,8 +171,10 @@ void TestRealTimeLandsOnFeet(const char* name) {
     const Run r = Fly(name, {});
     const long late_flight = JsonInt(r.bus, "late_steps") - JsonInt(r.bus, "late_steps_held");
     if (late_flight > kMaxLateFlightSteps && g_scale * 2 <= kMaxScale) {
-      std::printf("%s: the plant fell behind the wall clock in %ld flight steps: again at time "
-                  "scale %d\n", name, late_flight, g_scale * 2);
+      std::printf(
+          "%s: the plant fell behind the wall clock in %ld flight steps: again at time "
+          "scale %d\n",
+          name, late_flight, g_scale * 2);
       g_scale *= 2;
       continue;
     }
@@ -174,12 +196,16 @@ void TestLockstepLossLandsOnFeet() {
   const std::string plant_log = g_log_dir + "/hil_loss5_plant.log";
   const std::string fw_log = g_log_dir + "/hil_loss5_fw.log";
   const std::string fw_csv = g_log_dir + "/hil_loss5_fw_commands.csv";
-  const std::string out = g_log_dir + "/hil_loss5_plant.json", fw_out = g_log_dir + "/hil_loss5_fw.txt";
-  const char* plant[] = {felis.c_str(), "--robot", robot.c_str(), "plant", "--can", g_iface.c_str(),
-                         "--lockstep", "--psi0", kCasePsi0, "--theta0", kCaseTheta0, "--seed", "1",
-                         "--drop-fraction", "0.05", "--log", plant_log.c_str(), nullptr};
-  const char* ctrl[] = {fw.c_str(), "--can", g_iface.c_str(), "--table", table.c_str(), "--lockstep",
-                        "--log", fw_log.c_str(), "--commands", fw_csv.c_str(), nullptr};
+  const std::string out = g_log_dir + "/hil_loss5_plant.json",
+                    fw_out = g_log_dir + "/hil_loss5_fw.txt";
+  const char* plant[] = {
+      felis.c_str(),   "--robot",         robot.c_str(), "plant",           "--can",
+      g_iface.c_str(), "--lockstep",      "--psi0",      kCasePsi0,         "--theta0",
+      kCaseTheta0,     "--seed",          "1",           "--drop-fraction", "0.05",
+      "--log",         plant_log.c_str(), nullptr};
+  const char* ctrl[] = {fw.c_str(),    "--can",        g_iface.c_str(), "--table",
+                        table.c_str(), "--lockstep",   "--log",         fw_log.c_str(),
+                        "--commands",  fw_csv.c_str(), nullptr};
   const pid_t plant_pid = felis::hil::Spawn(plant, out);
   const pid_t fw_pid = felis::hil::Spawn(ctrl, fw_out);
   const int plant_rc = felis::hil::Wait(plant_pid), fw_rc = felis::hil::Wait(fw_pid);
@@ -206,8 +232,8 @@ void TestSilence(const char* name, bool imu, int servo) {
   }
   const Run r = Fly(name, extra);
   const double timeout_ms = imu ? kImuTimeoutMs : kServoTimeoutMs;
-  const uint8_t bit = imu ? can::kFaultImuStale
-                          : (servo == 1 ? can::kFaultServo1Stale : can::kFaultServo2Stale);
+  const uint8_t bit =
+      imu ? can::kFaultImuStale : (servo == 1 ? can::kFaultServo1Stale : can::kFaultServo2Stale);
   // From the plant's log: the device's last frame, the first telemetry status with the fault,
   // then the commands on the bus.
   const sc::BoardConfig cfg;
@@ -239,9 +265,10 @@ void TestSilence(const char* name, bool imu, int servo) {
   }
   CHECK(last_device_us > 0 && fault_us > 0, "%s: no device frame or no fault in the log", name);
   const double after_ms = static_cast<double>(fault_us - last_device_us) / 1e3 / g_scale;
-  std::printf("%s: fault in telemetry %.1f ms (plant time) after the last frame, watchdog %.0f ms; "
-              "then %d + %d safe commands, %d others\n",
-              name, after_ms, timeout_ms, safe[0], safe[1], unsafe_after);
+  std::printf(
+      "%s: fault in telemetry %.1f ms (plant time) after the last frame, watchdog %.0f ms; "
+      "then %d + %d safe commands, %d others\n",
+      name, after_ms, timeout_ms, safe[0], safe[1], unsafe_after);
   CHECK(after_ms >= timeout_ms - 1 && after_ms <= timeout_ms + kFaultSlackMs,
         "%s: fault %.1f ms after the last frame (watchdog %.0f ms)", name, after_ms, timeout_ms);
   CHECK(safe[0] >= 2 && safe[1] >= 2 && unsafe_after == 0,
@@ -250,8 +277,9 @@ void TestSilence(const char* name, bool imu, int servo) {
   unsigned flags = 0, at = 0, last_imu = 0, last1 = 0, last2 = 0;
   const size_t p = r.fw_out.find("FAULT");
   CHECK(p != std::string::npos &&
-            std::sscanf(r.fw_out.c_str() + p, "FAULT 0x%X at %u us; last IMU sample %u us, last replies %u %u",
-                        &flags, &at, &last_imu, &last1, &last2) == 5,
+            std::sscanf(r.fw_out.c_str() + p,
+                        "FAULT 0x%X at %u us; last IMU sample %u us, last replies %u %u", &flags,
+                        &at, &last_imu, &last1, &last2) == 5,
         "%s: felis-fw reported no fault", name);
   const unsigned fed = imu ? last_imu : (servo == 1 ? last1 : last2);
   const double fw_ms = (static_cast<double>(at) - fed) / 1e3;
@@ -266,17 +294,19 @@ int main(int argc, char** argv) {
   if (const char* env = std::getenv("FELIS_HIL_AUX")) g_aux = env;
   if (const char* env = std::getenv("FELIS_HIL_TIME_SCALE")) g_scale = std::atoi(env);
   const double drop_s = TestInProcessCaseLandsOnFeet();
-  if (std::getenv("FELIS_HIL_TIME_SCALE") == nullptr) {
+  const bool scale_given = std::getenv("FELIS_HIL_TIME_SCALE") != nullptr;
+  if (!scale_given) {
     // Three times what this host needs for the physics alone (a fall is ~1.25 s plant time;
     // the in-process run adds start-up, so this errs slow), at least 2.
     g_scale = std::max(2, std::min(40, static_cast<int>(std::ceil(3.0 * drop_s / 1.25))));
   }
   std::printf("in-process drop %.2f s wall: real-time runs at time scale %d (the fall: %d)\n",
-              drop_s, g_scale, 2 * g_scale);
+              drop_s, g_scale, scale_given ? g_scale : 2 * g_scale);
   TestSilence("hil_rt_silence_servo2", false, 2);  // held phase only: the base scale will do
   TestSilence("hil_rt_silence_imu", true, 0);
   TestLockstepLossLandsOnFeet();
-  g_scale *= 2;  // the flight: measured to need ~6x the in-process time on a loaded TCG host
+  if (!scale_given)
+    g_scale *= 2;  // the flight: measured to need ~6x the in-process time on a loaded TCG host
   TestRealTimeLandsOnFeet("hil_rt");
   return felis::hil::Finish("HIL_REALTIME");
 }

@@ -58,9 +58,10 @@ Runner AddPlantCommand(CLI::App& app, const CommonOptions& common) {
                  "in-process loop); 0 = a reply only to each command, as a bare MIT servo")
       ->capture_default_str()
       ->check(CLI::IsMember({0, 1, 2, 4, 5, 8, 10, 20, 25, 40, 50, 100, 125, 200, 250, 500, 1000}));
-  app.add_flag_callback("--no-warm-up", [o]() { o->warm_up = false; },
-               "real time: skip the throwaway drop flown before the clock starts (it lets a "
-               "code-translating host such as QEMU TCG translate the physics first)");
+  app.add_flag_callback(
+      "--no-warm-up", [o]() { o->warm_up = false; },
+      "real time: skip the throwaway drop flown before the clock starts (it lets a "
+      "code-translating host such as QEMU TCG translate the physics first)");
   app.add_option("--max-time-s", o->max_time_s,
                  "end the run (CONTROL end) at this plant time, s; 0 = at the end of the drop")
       ->capture_default_str()

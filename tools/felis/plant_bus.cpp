@@ -81,7 +81,9 @@ bool PlantBus::SendDevice(const can::Frame& f, uint64_t stream_index, bool silen
   return Write(f);
 }
 
-bool PlantBus::SendControl(const can::Frame& f) { return Write(f); }
+bool PlantBus::SendControl(const can::Frame& f) {
+  return Write(f);
+}
 
 void PlantBus::Pump(int64_t now_ns) {
   while (!queue_.empty() && queue_.front().due_ns <= now_ns) {

@@ -25,7 +25,8 @@ void WaitHello(PlantBus& bus, bool lockstep, int timeout_s) {
   const sc::BoardConfig cfg;
   can::Decoder dec(cfg.motors, fw::kNumServos);
   const int64_t end_ns = sc::MonotonicNs() + static_cast<int64_t>(timeout_s) * 1000000000;
-  const can::LockstepMode want = lockstep ? can::LockstepMode::kLockstep : can::LockstepMode::kRealTime;
+  const can::LockstepMode want =
+      lockstep ? can::LockstepMode::kLockstep : can::LockstepMode::kRealTime;
   can::Frame f;
   can::Message m;
   int64_t ts = 0;
@@ -76,9 +77,9 @@ PlantRun RunLockstep(const sim::RobotParams& params, const PlantOptions& o) {
     for (int j = 0; j < fw::kNumServos; ++j) {
       const sim::ServoFeedback fb = plant.servo_feedback(j);
       const bool ok = bus.SendDevice(
-          can::EncodeMitReply(bus_cfg.motors[j],
-                              sc::ReplyFromPlant(bus_cfg.motors[j], fb.angle_rad, fb.velocity_rad_s, 0.0),
-                              nullptr),
+          can::EncodeMitReply(
+              bus_cfg.motors[j],
+              sc::ReplyFromPlant(bus_cfg.motors[j], fb.angle_rad, fb.velocity_rad_s, 0.0), nullptr),
           uint64_t{k} * fw::kNumServos + static_cast<uint64_t>(j),  // both replies share ID 0
           silent && o.faults.silence_servo == j + 1);
       sent += ok ? 1 : 0;
@@ -101,7 +102,8 @@ PlantRun RunLockstep(const sim::RobotParams& params, const PlantOptions& o) {
       ++frames;
       if (m.kind == can::Kind::kMitCommand) {
         ++bus.counters().commands;
-        plant.SetServoCommand(static_cast<int>(m.motor_index), sc::VelocityFromCommand(m.mit_command));
+        plant.SetServoCommand(static_cast<int>(m.motor_index),
+                              sc::VelocityFromCommand(m.mit_command));
       } else {
         ++bus.counters().telemetry;
       }

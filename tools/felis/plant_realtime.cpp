@@ -67,7 +67,7 @@ class RealTimePlant {
     run.bus["reply_rate_hz"] = o_.reply_rate_hz;
     run.bus["plant_time_s"] = plant_.time_s();
     run.bus["wall_time_s"] = static_cast<double>(t_end - t0) / 1e9;
-    run.bus["late_steps"] = late_steps;  // began more than one step period after their time
+    run.bus["late_steps"] = late_steps;      // began more than one step period after their time
     run.bus["late_steps_held"] = late_held;  // of which in the held phase (no physics)
     run.bus["max_late_ms"] = static_cast<double>(max_late_ns) / 1e6;
     run.bus["decode_errors"] = dec_.counters().Errors();

@@ -26,7 +26,7 @@ struct PlantOptions {
   // in-process loop and lockstep (1000: every 1 ms); 0 = only in answer to each command, as a
   // bare MIT servo does (then the firmware's PD sees feedback one 20 ms servo period old).
   int reply_rate_hz = 1000;
-  bool warm_up = true;      // real time: fly a throwaway drop before the clock starts
+  bool warm_up = true;  // real time: fly a throwaway drop before the clock starts
   FaultOptions faults;
 };
 
