@@ -4,9 +4,10 @@
 // (free-running 1 kHz firmware loop), two processes, no lockstep.
 //   1. real time: the fall lands on its feet; frames sent/lost and the round trip are printed;
 //   2. 5 % of the plant's frames dropped (in lockstep, so reproducible): still on its feet;
-//   3. servo 2 silenced, 4. IMU silenced: felis-fw's watchdog fault comes within 50 ms of the
-//      watchdog time after the device's last frame, and from then on only the safe command
-//      (velocity 0, kp 0) reaches the bus, for both servos (read from the plant's candump log).
+//   3. servo 2 silenced, 4. IMU silenced (and its frames 10 ms late): felis-fw's watchdog
+//      fault comes within 50 ms of the watchdog time after the device's last frame, and from
+//      then on only the safe command (velocity 0, kp 0) reaches the bus, for both servos (read
+//      from the plant's candump log).
 // The case is the extended policy from psi0 = 150 deg, theta0 = 0 (kCase*): the committed table
 // lands it on its feet in-process (`felis drop --policy extended --psi0 150 --json`, checked
 // first, so a retrained table that no longer does fails loudly here, not as a HIL fault).
@@ -226,7 +227,9 @@ void TestLockstepLossLandsOnFeet() {
 void TestSilence(const char* name, bool imu, int servo) {
   std::vector<std::string> extra = {"--silence-at-s", "0.1", "--max-time-s", "0.3", "--no-warm-up"};
   if (imu) {
-    extra.push_back("--silence-imu");
+    // Also every frame 10 ms late (--latency-ms): the watchdog counts from the last frame on
+    // the bus, so the timing check below still holds.
+    extra.insert(extra.end(), {"--silence-imu", "--latency-ms", "10"});
   } else {
     extra.insert(extra.end(), {"--silence-servo", std::to_string(servo)});
   }
@@ -273,6 +276,21 @@ void TestSilence(const char* name, bool imu, int servo) {
         "%s: fault %.1f ms after the last frame (watchdog %.0f ms)", name, after_ms, timeout_ms);
   CHECK(safe[0] >= 2 && safe[1] >= 2 && unsafe_after == 0,
         "%s: after the fault %d/%d safe commands, %d others", name, safe[0], safe[1], unsafe_after);
+  if (imu) {
+    const size_t d = r.bus.find("\"delay_ms\":{");
+    const size_t m = d == std::string::npos ? d : r.bus.find("\"median\":", d);
+    const size_t lo = d == std::string::npos ? d : r.bus.find("\"min\":", d);
+    const double median_ms =
+        m == std::string::npos ? -1 : std::strtod(r.bus.c_str() + m + 9, nullptr) / g_scale;
+    const double min_ms =
+        lo == std::string::npos ? -1 : std::strtod(r.bus.c_str() + lo + 6, nullptr) / g_scale;
+    std::printf(
+        "%s: --latency-ms 10: frames written %.2f ms (min) / %.2f ms (median) after "
+        "queueing, plant time\n",
+        name, min_ms, median_ms);
+    CHECK(min_ms >= 10.0 && median_ms < 10.0 + 5.0, "%s: latency min %.2f median %.2f ms", name,
+          min_ms, median_ms);
+  }
   // felis-fw's own account (firmware time): fault minus the watchdog's last feed.
   unsigned flags = 0, at = 0, last_imu = 0, last1 = 0, last2 = 0;
   const size_t p = r.fw_out.find("FAULT");

@@ -27,8 +27,8 @@ uint64_t SplitMix64(uint64_t x) {
 double Percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
-  const size_t i = static_cast<size_t>(std::ceil(p * static_cast<double>(v.size()))) - 1;
-  return v[std::min(i, v.size() - 1)];
+  const size_t rank = static_cast<size_t>(std::ceil(p * static_cast<double>(v.size())));
+  return v[std::min(rank == 0 ? 0 : rank - 1, v.size() - 1)];
 }
 
 }  // namespace
@@ -75,7 +75,8 @@ bool PlantBus::SendDevice(const can::Frame& f, uint64_t stream_index, bool silen
     }
   }
   if (faults_.latency_ms > 0.0) {
-    queue_.push_back({sc::MonotonicNs() + static_cast<int64_t>(faults_.latency_ms * 1e6), f});
+    const int64_t now = sc::MonotonicNs();
+    queue_.push_back({now, now + static_cast<int64_t>(faults_.latency_ms * 1e6), f});
     return true;
   }
   return Write(f);
@@ -87,7 +88,9 @@ bool PlantBus::SendControl(const can::Frame& f) {
 
 void PlantBus::Pump(int64_t now_ns) {
   while (!queue_.empty() && queue_.front().due_ns <= now_ns) {
-    Write(queue_.front().frame);
+    if (Write(queue_.front().frame)) {
+      delay_ms_.push_back(static_cast<double>(sc::MonotonicNs() - queue_.front().queued_ns) / 1e6);
+    }
     queue_.pop_front();
   }
 }
@@ -139,6 +142,13 @@ nlohmann::json PlantBus::Report() const {
         {"median", Percentile(rtt_us_, 0.5)},
         {"p99", Percentile(rtt_us_, 0.99)},
         {"max", Percentile(rtt_us_, 1.0)}};
+  }
+  if (!delay_ms_.empty()) {
+    j["delay_ms"] = {{"what", "wall ms from queueing a device frame to writing it (--latency-ms)"},
+                     {"n", delay_ms_.size()},
+                     {"min", Percentile(delay_ms_, 0.0)},
+                     {"median", Percentile(delay_ms_, 0.5)},
+                     {"max", Percentile(delay_ms_, 1.0)}};
   }
   return j;
 }

@@ -66,7 +66,7 @@ class PlantBus {
  private:
   bool Write(const can::Frame& f);
   struct Queued {
-    int64_t due_ns;
+    int64_t queued_ns, due_ns;
     can::Frame frame;
   };
   hal::socketcan::CanSocket socket_;
@@ -79,6 +79,7 @@ class PlantBus {
   int64_t imu_write_ns_[kImuRing] = {};
   uint64_t imu_writes_ = 0, imu_sampled_ = 0;  // imu_sampled_: 1 + index of the last sampled
   std::vector<double> rtt_us_;
+  std::vector<double> delay_ms_;  // --latency-ms: queued -> written, wall ms, per frame
 };
 
 }  // namespace felis::tools
