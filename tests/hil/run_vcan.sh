@@ -58,6 +58,10 @@ if [ "${FELIS_HIL_FORCE_VM:-0}" != 1 ]; then
 fi
 if [ "$host_vcan" = 1 ]; then
   echo "HIL: host kernel has CAN: running on the host's vcan0"
+  # The tests find their helper files in FELIS_HIL_AUX (in the VM: /aux).
+  mkdir -p "$WORK/aux"
+  for b in ${AUX[@]+"${AUX[@]}"}; do cp "$b" "$WORK/aux/"; done
+  export FELIS_HIL_AUX=$WORK/aux
   rc=0
   for b in "$@"; do "$b" --iface vcan0 --log-dir "$OUT" || rc=$?; done
   [ "$rc" = 0 ] || fail "test binaries exit $rc on host vcan0"
