@@ -3,11 +3,9 @@
 // its IMU on a CAN bus, in lockstep (plant_lockstep.cpp) or in real time (plant_realtime.cpp),
 // with fault injection on the plant's outgoing device frames (plant_bus.hpp). Prints two JSON
 // lines: the landing (the object `felis drop --json` prints) and the bus report.
-#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <stdexcept>
 #include <string>
 
 #include "commands.hpp"
