@@ -3,11 +3,9 @@
 // its IMU on a CAN bus, in lockstep (plant_lockstep.cpp) or in real time (plant_realtime.cpp),
 // with fault injection on the plant's outgoing device frames (plant_bus.hpp). Prints two JSON
 // lines: the landing (the object `felis drop --json` prints) and the bus report.
-#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <stdexcept>
 #include <string>
 
 #include "commands.hpp"
@@ -58,9 +56,10 @@ Runner AddPlantCommand(CLI::App& app, const CommonOptions& common) {
                  "in-process loop); 0 = a reply only to each command, as a bare MIT servo")
       ->capture_default_str()
       ->check(CLI::IsMember({0, 1, 2, 4, 5, 8, 10, 20, 25, 40, 50, 100, 125, 200, 250, 500, 1000}));
-  app.add_flag_callback("--no-warm-up", [o]() { o->warm_up = false; },
-               "real time: skip the throwaway drop flown before the clock starts (it lets a "
-               "code-translating host such as QEMU TCG translate the physics first)");
+  app.add_flag_callback(
+      "--no-warm-up", [o]() { o->warm_up = false; },
+      "real time: skip the throwaway drop flown before the clock starts (it lets a "
+      "code-translating host such as QEMU TCG translate the physics first)");
   app.add_option("--max-time-s", o->max_time_s,
                  "end the run (CONTROL end) at this plant time, s; 0 = at the end of the drop")
       ->capture_default_str()
