@@ -26,3 +26,10 @@ add_test(NAME felis_train_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:fel
          -DGOLDEN=${CMAKE_SOURCE_DIR}/tests/data/train/paper-16ep-seed7.qtab
          -P ${CMAKE_CURRENT_SOURCE_DIR}/train_cli.cmake)
 set_tests_properties(felis_train_cli PROPERTIES LABELS "sim;cli" TIMEOUT 300)
+
+# The committed paper-mode policy is what `felis train --mode paper` (all defaults) trains: the
+# whole 5000-episode run, compared byte for byte (about 4 min on 2 cores).
+add_test(NAME felis_train_reproduces_paper COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/train_paper
+         -DPOLICIES=${CMAKE_SOURCE_DIR}/config/policies -P ${CMAKE_CURRENT_SOURCE_DIR}/train_repro.cmake)
+set_tests_properties(felis_train_reproduces_paper PROPERTIES LABELS "sim;cli;train" TIMEOUT 1200)

@@ -30,22 +30,24 @@ console.log(`report.html: ${(statSync(file).size / 1e6).toFixed(2)} MB`);
 const dataLine = html.split('\n').find((l) => l.startsWith('window.FELIS_DATA = '));
 const data = JSON.parse(dataLine.slice('window.FELIS_DATA = '.length).replace(/;$/, ''));
 
-const learned = felis('drop', '--policy', 'paper', '--json');
-const unlearned = felis('drop', '--json');
+// The demo flies with an ideal IMU by default (the paper's simulator): compare like with like.
+const learned = felis('drop', '--policy', 'paper', '--noise', 'off', '--json');
+const unlearned = felis('drop', '--noise', 'off', '--json');
 for (const [i, want, what] of [[1, learned, 'learned (paper)'], [0, unlearned, 'unlearned']]) {
   const got = data.flights[i].landing;
   const same = ['psi_deg', 'theta_deg', 'tilt_deg', 'fall_time_s', 'on_feet', 'landed', 'first_contact']
     .every((k) => got[k] === want[k]);
   check(same, `${what} landing equals felis drop --json`, `${JSON.stringify(got)} vs ${JSON.stringify(want)}`);
 }
-check(data.meta.psi0_deg === 180 && data.meta.theta0_deg === 0 && data.meta.seed === 1,
-      'the replayed drop is the default one (180 deg, seed 1)');
+check(data.meta.psi0_deg === 180 && data.meta.theta0_deg === 0 && data.meta.seed === 1 &&
+      data.meta.sensor_noise === false,
+      'the replayed drop is the default one (180 deg, seed 1, ideal IMU)');
 const n = data.flights[1].t_s.length;
 check(n > 100 && data.flights[1].poses.every((p) => p.length === 7 * data.model.boxes.length),
       `replay frames hold every box (${data.model.boxes.length} boxes, ${n} frames)`);
 check(data.model.boxes.filter((b) => b.is_foot).length === 4, 'four feet are marked');
 
-const evalGrid = felis('eval', '--policy', 'paper', '--initial', 'grid', '--json');
+const evalGrid = felis('eval', '--policy', 'paper', '--initial', 'grid', '--noise', 'off', '--json');
 const table = data.table.policies.find((p) => p.name === 'paper');
 check(table.available && table.cases.length === evalGrid.cases.length && table.cases.every((c, i) => {
   const e = evalGrid.cases[i];
