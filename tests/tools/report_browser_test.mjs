@@ -4,7 +4,7 @@
 // checked as a person would see it: no console errors, the 3D view draws the robots' colours,
 // moving the scrubber changes the drawn frame, every plot shows every series' own colour
 // inside its plot area, Table II has its 21 rows, and the landing shown equals what
-// `felis drop --policy paper --json` reports. Screenshots go to the output directory.
+// `felis drop --policy paper --noise off --json` reports. Screenshots go to the output directory.
 //
 // node report_browser_test.mjs --felis BIN --out DIR --report-dir tools/report --policies DIR
 import { spawn, execFileSync } from 'node:child_process';
@@ -30,7 +30,7 @@ function check(ok, what, detail = '') {
 }
 
 mkdirSync(args.out, { recursive: true });
-const expected = JSON.parse(execFileSync(args.felis, ['drop', '--policy', 'paper', '--json']).toString());
+const expected = JSON.parse(execFileSync(args.felis, ['drop', '--policy', 'paper', '--noise', 'off', '--json']).toString());
 
 // Start the demo with a kernel-chosen port; it prints the address once the page is written.
 const demo = spawn(args.felis, ['demo', '--out', path.join(args.out, 'demo'), '--serve', '0'],
@@ -169,14 +169,14 @@ try {
   check(rows.every((r) => /^-?\d+\.\d°$/.test(r[2]) && /^(yes|no)$/.test(r[5])), 'Table II shows the paper policy\'s landings',
         JSON.stringify(rows[0]));
 
-  // The landing shown equals `felis drop --policy paper --json` (same policy, seed 1, 180 deg).
+  // The landing shown equals `felis drop --policy paper --noise off --json` (same policy, 180 deg, ideal IMU as the demo default).
   const card = await page.evaluate(() => {
     const c = document.getElementById('landing-1');
     return { psi: Number(c.dataset.psiDeg), theta: Number(c.dataset.thetaDeg), tilt: Number(c.dataset.tiltDeg),
              text: c.querySelector('.big').textContent, onFeet: c.dataset.onFeet };
   });
   check(card.psi === expected.psi_deg && card.theta === expected.theta_deg && card.tilt === expected.tilt_deg &&
-        card.onFeet === String(expected.on_feet), 'landing data equals felis drop --policy paper --json',
+        card.onFeet === String(expected.on_feet), 'landing data equals felis drop --policy paper --noise off --json',
         `${JSON.stringify(card)} vs ${JSON.stringify(expected)}`);
   // Two decimals; a value that rounds to zero reads 0.00, never -0.00.
   const fmt2 = (v) => (Number(v.toFixed(2)) === 0 ? '0.00' : v.toFixed(2));

@@ -12,6 +12,7 @@
 #include "felis/sim/trace.hpp"
 #include "felis/sim/variation.hpp"
 #include "landing_json.hpp"
+#include "parse_int.hpp"
 
 namespace felis::tools {
 namespace {
@@ -29,17 +30,11 @@ std::vector<int> ParseActions(const std::string& list) {
   std::stringstream ss(list);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    size_t used = 0;
-    int a = -1;
-    try {
-      a = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size()) {
+    long a = -1;
+    if (!ParseWholeLong(item, &a) || a < -1000000 || a > 1000000) {
       throw std::invalid_argument("--actions: '" + item + "' is not an action index (0..24)");
     }
-    actions.push_back(a);
+    actions.push_back(static_cast<int>(a));
   }
   return actions;
 }

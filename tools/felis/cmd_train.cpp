@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "felis/sim/trainer.hpp"
 #include "felis/sim/variation.hpp"
+#include "parse_int.hpp"
 #include "progress.hpp"
 
 namespace felis::tools {
@@ -48,18 +49,12 @@ void EnsureDirectory(const std::string& dir) {
 int ParsePriorAction(const std::string& text, int num_actions) {
   if (text == "centre") return num_actions / 2;
   if (text == "none") return -1;
-  size_t used = 0;
-  int a = -1;
-  try {
-    a = std::stoi(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || a < 0 || a >= num_actions) {
+  long a = -1;
+  if (!ParseWholeLong(text, &a) || a < 0 || a >= num_actions) {
     throw std::runtime_error("--prior-action: " + text + " is not centre, none or an action 0.." +
                              std::to_string(num_actions - 1));
   }
-  return a;
+  return static_cast<int>(a);
 }
 
 }  // namespace

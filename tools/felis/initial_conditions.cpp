@@ -10,6 +10,7 @@
 #include "felis/sim/evaluation.hpp"
 #include "felis/sim/sarsa.hpp"
 #include "felis/sim/variation.hpp"
+#include "parse_int.hpp"
 
 namespace felis::tools {
 
@@ -17,15 +18,8 @@ std::vector<sim::PostureDeg> InitialConditions(const std::string& spec, uint64_t
   std::vector<sim::PostureDeg> out;
   std::mt19937_64 rng(seed ^ 0x1417ull);
   auto count = [&](const std::string& prefix) {
-    const std::string n = spec.substr(prefix.size());
-    size_t used = 0;
     long v = -1;
-    try {
-      v = std::stol(n, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != n.size() || v < 1 || v > 100000) {
+    if (!ParseWholeLong(spec.substr(prefix.size()), &v) || v < 1 || v > 100000) {
       throw std::invalid_argument("--initial " + spec + ": N must be 1..100000");
     }
     return v;
