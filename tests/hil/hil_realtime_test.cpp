@@ -8,9 +8,10 @@
 //      fault comes within 50 ms of the watchdog time after the device's last frame, and from
 //      then on only the safe command (velocity 0, kp 0) reaches the bus, for both servos (read
 //      from the plant's candump log).
-// The case is the extended policy from psi0 = 150 deg, theta0 = 0 (kCase*): the committed table
-// lands it on its feet in-process (`felis drop --policy extended --psi0 150 --json`, checked
-// first, so a retrained table that no longer does fails loudly here, not as a HIL fault).
+// The case is the extended policy from upside down, psi0 = 180 deg, theta0 = 0 (kCase*): the
+// committed table lands it on its feet in-process (`felis drop --policy extended --psi0 180
+// --json`, checked first, so a retrained table that no longer does fails loudly here, not as a
+// HIL fault).
 // Bullet in the TCG VM runs ~12x slower than native, too slow for 1 ms of physics per 1 ms of
 // wall time, so both processes run slowed by a time scale: FELIS_HIL_TIME_SCALE, else three
 // times what the in-process drop took here for the held-phase silence runs and twice that for
@@ -39,7 +40,7 @@ using felis::hil::g_log_dir;
 
 namespace {
 
-constexpr const char* kCasePsi0 = "150";
+constexpr const char* kCasePsi0 = "180";
 constexpr const char* kCaseTheta0 = "0";
 constexpr int kImuTimeoutMs = 100;  // felis-fw watchdogs in the VM (README: TCG stalls)
 constexpr int kServoTimeoutMs = 150;

@@ -10,6 +10,7 @@
 
 #include "felis/sim/closed_loop.hpp"
 #include "felis/sim/mujoco/replay.hpp"
+#include "felis/sim/variation.hpp"
 
 namespace felis::sim {
 namespace {
@@ -17,13 +18,15 @@ namespace {
 struct Case {
   const char* policy;
   double psi0_deg, theta0_deg;
+  bool ideal_imu;  // the paper-mode table is trained, and lands, with an ideal IMU
 };
 
 class PolicyPhysics : public ::testing::TestWithParam<Case> {};
 
 TEST_P(PolicyPhysics, MujocoReplayOfTheFirmwaresJointsEndsAtTheSameAttitude) {
-  const RobotParams p = DefaultRobotParams();
   const Case c = GetParam();
+  const RobotParams p =
+      c.ideal_imu ? WithoutSensorNoise(DefaultRobotParams()) : DefaultRobotParams();
   const Policy policy = LoadPolicy(c.policy, p);
   std::vector<JointSample> joints;
   PlantState first{}, last{};
@@ -36,6 +39,7 @@ TEST_P(PolicyPhysics, MujocoReplayOfTheFirmwaresJointsEndsAtTheSameAttitude) {
                                    joints.push_back({s.time_s, s.joint_rad, s.joint_rad_s});
                                  });
   ASSERT_TRUE(f.landing.landed);
+  EXPECT_TRUE(f.landing.on_feet) << "the replayed flight should be a landing on its feet";
   ASSERT_GT(joints.size(), 500u);
   // The policy really moved the waist (otherwise the comparison would be trivial).
   double max_joint_deg = 0;
@@ -59,8 +63,9 @@ TEST_P(PolicyPhysics, MujocoReplayOfTheFirmwaresJointsEndsAtTheSameAttitude) {
 }
 
 INSTANTIATE_TEST_SUITE_P(CommittedPolicies, PolicyPhysics,
-                         ::testing::Values(Case{"paper", 180.0, 0.0}, Case{"extended", 180.0, 0.0},
-                                           Case{"extended", -90.0, 0.0}));
+                         ::testing::Values(Case{"paper", 180.0, 0.0, true},
+                                           Case{"extended", 180.0, 0.0, false},
+                                           Case{"extended", -90.0, 0.0, false}));
 
 }  // namespace
 }  // namespace felis::sim
