@@ -34,7 +34,8 @@ QFunction MakeQFunction(const fw::StateSpace& space, int num_actions, double q_i
                                 std::to_string(num_actions));
   }
   if (prior_action >= 0) {
-    for (uint32_t s = 0; s < f.num_states; ++s) f.at(s, static_cast<uint16_t>(prior_action)) += kPriorBonus;
+    for (uint32_t s = 0; s < f.num_states; ++s)
+      f.at(s, static_cast<uint16_t>(prior_action)) += kPriorBonus;
   }
   return f;
 }

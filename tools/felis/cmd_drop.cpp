@@ -78,15 +78,15 @@ Runner AddDropCommand(CLI::App& app, const CommonOptions& common) {
                  "fly the firmware controller with this table: paper, extended or a file")
       ->excludes(app.get_option("--actions"));
   app.add_option("--seed", o->seed, "seed of the IMU bias and noise")->capture_default_str();
-  app.add_option("--noise", o->noise, "IMU noise and bias (off: an ideal IMU, as the paper's simulator)")
+  app.add_option("--noise", o->noise,
+                 "IMU noise and bias (off: an ideal IMU, as the paper's simulator)")
       ->capture_default_str()
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--trace", o->trace_path, "write the 1 kHz time series as CSV to this file");
   app.add_flag("--json", o->json, "print the landing as one JSON object");
   return [&common, o]() {
     const sim::RobotParams loaded = LoadWithOverrides(common, *o);
-    const sim::RobotParams params =
-        o->noise == "off" ? sim::WithoutSensorNoise(loaded) : loaded;
+    const sim::RobotParams params = o->noise == "off" ? sim::WithoutSensorNoise(loaded) : loaded;
     const std::vector<int> actions =
         o->actions.empty() ? std::vector<int>{} : ParseActions(o->actions);
     std::unique_ptr<std::ofstream> trace;

@@ -91,9 +91,9 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
       Progress bound_progress("bound", static_cast<long>(cases.size()));
       for (size_t i = 0; i < cases.size(); ++i) {
         const uint64_t case_seed = sim::EpisodeSeed(o->seed, static_cast<int>(i));
-        const sim::PlanResult best = sim::PlanDrop(
-            CaseParams(params, *o, case_seed), {cases[i].psi_deg, cases[i].theta_deg, case_seed},
-            plan);
+        const sim::PlanResult best =
+            sim::PlanDrop(CaseParams(params, *o, case_seed),
+                          {cases[i].psi_deg, cases[i].theta_deg, case_seed}, plan);
         bounds.push_back(best.landing.tilt_deg);
         gaps.push_back(results[i].tilt_deg - best.landing.tilt_deg);
         bound_progress.Update(static_cast<long>(i + 1));
@@ -117,9 +117,9 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
       if (o->bound) jcases.back()["bound_tilt_deg"] = bounds[i];
     }
     nlohmann::json summary = {{"n", cases.size()},
-                                    {"on_feet_rate", on_feet / static_cast<double>(cases.size())},
-                                    {"median_tilt_deg", Percentile(tilts, 0.5)},
-                                    {"p95_tilt_deg", Percentile(tilts, 0.95)}};
+                              {"on_feet_rate", on_feet / static_cast<double>(cases.size())},
+                              {"median_tilt_deg", Percentile(tilts, 0.5)},
+                              {"p95_tilt_deg", Percentile(tilts, 0.95)}};
     if (o->bound) {
       summary["median_bound_tilt_deg"] = Percentile(bounds, 0.5);
       summary["median_gap_deg"] = Percentile(gaps, 0.5);  // median over cases of tilt - bound

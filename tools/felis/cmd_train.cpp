@@ -96,7 +96,10 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
   app.add_option("--epsilon-end", o->cfg.epsilon_end, "exploration at the last episode")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
-  app.add_option("--q-init", o->cfg.q_init, "initial Q value (above the best reward: optimistic)")
+  app.add_option(
+         "--q-init", o->cfg.q_init,
+         "initial value of every entry: while it is above what the search has found, untried "
+         "actions look better (optimism is the exploration)")
       ->capture_default_str()
       ->check(CLI::Range(-10.0, 10.0));
   app.add_option("--noise", o->noise,

@@ -24,8 +24,12 @@ void TrainEpisodes(benchmark::State& state, bool extended) {
       static_cast<double>(state.iterations() * cfg.batch), benchmark::Counter::kIsRate);
 }
 
-void PaperEpisodes(benchmark::State& state) { TrainEpisodes(state, false); }
-void ExtendedEpisodes(benchmark::State& state) { TrainEpisodes(state, true); }
+void PaperEpisodes(benchmark::State& state) {
+  TrainEpisodes(state, false);
+}
+void ExtendedEpisodes(benchmark::State& state) {
+  TrainEpisodes(state, true);
+}
 BENCHMARK(PaperEpisodes)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(ExtendedEpisodes)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
