@@ -17,6 +17,10 @@ std::vector<PostureDeg> TableTwoGrid() {
   return cases;
 }
 
+uint64_t CaseSeed(uint64_t seed, size_t case_index) {
+  return EpisodeSeed(seed, static_cast<int>(case_index));
+}
+
 std::vector<LandingReport> FlyCases(const std::vector<PostureDeg>& cases, uint64_t seed,
                                     const Policy& policy, const CaseRobot& robot, int threads,
                                     const std::function<void()>& on_case_done) {
@@ -25,7 +29,7 @@ std::vector<LandingReport> FlyCases(const std::vector<PostureDeg>& cases, uint64
   std::mutex mu;
   auto work = [&](size_t w) {
     for (size_t i = w; i < cases.size(); i += workers) {
-      const uint64_t case_seed = EpisodeSeed(seed, static_cast<int>(i));
+      const uint64_t case_seed = CaseSeed(seed, i);
       results[i] =
           FlyClosedLoop(robot(case_seed), {cases[i].psi_deg, cases[i].theta_deg, case_seed}, policy)
               .landing;

@@ -90,7 +90,7 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
       plan.threads = threads;
       Progress bound_progress("bound", static_cast<long>(cases.size()));
       for (size_t i = 0; i < cases.size(); ++i) {
-        const uint64_t case_seed = sim::EpisodeSeed(o->seed, static_cast<int>(i));
+        const uint64_t case_seed = sim::CaseSeed(o->seed, i);  // the robot case i flew
         const sim::PlanResult best =
             sim::PlanDrop(CaseParams(params, *o, case_seed),
                           {cases[i].psi_deg, cases[i].theta_deg, case_seed}, plan);

@@ -18,7 +18,11 @@ std::vector<PostureDeg> TableTwoGrid();
 // The robot for case seed s (noise, randomization); identity by default.
 using CaseRobot = std::function<RobotParams(uint64_t case_seed)>;
 
-// Case i flies with seed EpisodeSeed(seed, i) on `threads` threads; on_case_done runs
+// The seed of case i (IMU noise, randomization): what FlyCases uses, and what anything that must
+// see the same robot as case i (felis eval --bound) uses.
+uint64_t CaseSeed(uint64_t seed, size_t case_index);
+
+// Case i flies with seed CaseSeed(seed, i) on `threads` threads; on_case_done runs
 // serialized after each case (progress).
 std::vector<LandingReport> FlyCases(const std::vector<PostureDeg>& cases, uint64_t seed,
                                     const Policy& policy, const CaseRobot& robot, int threads,
