@@ -41,6 +41,7 @@ PlanResult PlanDrop(const RobotParams& params, const DropSetup& setup, const Pla
   const int periods =
       std::max(1, static_cast<int>(std::ceil(still.fall_time_s / params.drop.policy_dt_s)));
   const long total = static_cast<long>(periods) * cfg.beam * actions +
+                     static_cast<long>(cfg.seeds.size()) +
                      static_cast<long>(cfg.refine_sweeps) * periods * actions;
   PlanResult best;
   best.landing = still;
@@ -70,6 +71,17 @@ PlanResult PlanDrop(const RobotParams& params, const DropSetup& setup, const Pla
       best.landing = r[order[0]];
     }
     if (progress) progress(best.evaluations, total);
+  }
+  if (!cfg.seeds.empty()) {
+    const std::vector<LandingReport> r = EvaluateSequences(params, setup, cfg.seeds, cfg.threads);
+    best.evaluations += static_cast<long>(cfg.seeds.size());
+    for (size_t i = 0; i < r.size(); ++i) {
+      if (PlanCost(r[i]) < best_cost) {
+        best_cost = PlanCost(r[i]);
+        best.actions = cfg.seeds[i];
+        best.landing = r[i];
+      }
+    }
   }
   for (int sweep = 0; sweep < cfg.refine_sweeps && !best.actions.empty(); ++sweep) {
     for (size_t k = 0; k < best.actions.size(); ++k) {

@@ -28,6 +28,26 @@ TEST(Planner, GreedySearchRightsTheRobotFromUpsideDown) {
   EXPECT_GT(RunOpenLoopDrop(p, {180.0, 0.0, 1}, {}).tilt_deg, 170.0);
 }
 
+// felis eval --bound seeds the search with what the policy flew: a seed better than the beam's
+// best must come out as the bound, so the bound never sits above a landing already shown.
+TEST(Planner, ASeedBetterThanTheBeamIsTheResult) {
+  const RobotParams p = DefaultRobotParams();
+  const DropSetup drop{-61.7, 13.6, 1};
+  PlanConfig cfg;
+  cfg.beam = 1;
+  cfg.refine_sweeps = 1;
+  cfg.threads = 2;
+  const PlanResult refined = PlanDrop(p, drop, cfg);
+  cfg.refine_sweeps = 0;
+  const PlanResult greedy = PlanDrop(p, drop, cfg);
+  ASSERT_LT(PlanCost(refined.landing), PlanCost(greedy.landing));  // the seed is better
+  cfg.seeds = {refined.actions};
+  const PlanResult seeded = PlanDrop(p, drop, cfg);
+  EXPECT_EQ(seeded.actions, refined.actions);
+  EXPECT_EQ(seeded.landing.tilt_deg, refined.landing.tilt_deg);
+  EXPECT_EQ(seeded.evaluations, greedy.evaluations + 1);
+}
+
 TEST(Planner, EvaluationsAreIndependentOfThreads) {
   const RobotParams p = DefaultRobotParams();
   const std::vector<std::vector<int>> seqs = {{24, 20, 0, 4}, {12}, {3, 7, 11}};

@@ -23,7 +23,9 @@ struct EvalOptions {
   int threads = 0;
   bool json = false;
   bool bound = false;
-  sim::PlanConfig plan{1, 0, 1};  // beam 1, no refinement: about 230 sequences per case
+  // Beam 1, the policy's own actions, then one refinement sweep from the best: about 450
+  // sequences per case.
+  sim::PlanConfig plan{1, 1, 1, {}};
 };
 
 sim::RobotParams CaseParams(const sim::RobotParams& p, const EvalOptions& o, uint64_t case_seed) {
@@ -77,11 +79,13 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     Progress progress("eval", static_cast<long>(cases.size()));
     long done = 0;
-    const std::vector<sim::LandingReport> results = sim::FlyCases(
+    const std::vector<sim::Flight> flights = sim::FlyCases(
         cases, o->seed, policy,
         [&](uint64_t case_seed) { return CaseParams(params, *o, case_seed); }, threads,
         [&]() { progress.Update(++done); });
     progress.Finish();
+    std::vector<sim::LandingReport> results;
+    for (const sim::Flight& f : flights) results.push_back(f.landing);
     // The bound of each case: the open-loop search in the same robot (randomized as the case);
     // sensor noise does not matter to it (open loop).
     std::vector<double> bounds, gaps;
@@ -91,6 +95,9 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
       Progress bound_progress("bound", static_cast<long>(cases.size()));
       for (size_t i = 0; i < cases.size(); ++i) {
         const uint64_t case_seed = sim::CaseSeed(o->seed, i);  // the robot case i flew
+        // What the policy did is a candidate too: the best controller does at least as well.
+        plan.seeds = {{}};
+        for (const sim::PolicyDecision& d : flights[i].decisions) plan.seeds[0].push_back(d.action);
         const sim::PlanResult best =
             sim::PlanDrop(CaseParams(params, *o, case_seed),
                           {cases[i].psi_deg, cases[i].theta_deg, case_seed}, plan);

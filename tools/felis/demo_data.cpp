@@ -148,18 +148,18 @@ json BuildGridJson(const sim::RobotParams& params, const sim::Policy& policy,
   Progress progress("Table II, " + name, static_cast<long>(cases.size()));
   long done = 0;
   // Seed 1 and the nominal robot: the same cases `felis eval --initial grid` flies.
-  const std::vector<sim::LandingReport> results = sim::FlyCases(
+  const std::vector<sim::Flight> results = sim::FlyCases(
       cases, 1, policy, [&](uint64_t) { return params; }, threads,
       [&]() { progress.Update(++done); });
   progress.Finish();
   json out = {{"name", name}, {"available", true}, {"origin", policy.origin}};
   int on_feet = 0;
   for (size_t i = 0; i < cases.size(); ++i) {
-    json c = LandingJson(results[i]);
+    json c = LandingJson(results[i].landing);
     c["psi0_deg"] = cases[i].psi_deg;
     c["theta0_deg"] = cases[i].theta_deg;
     out["cases"].push_back(c);
-    on_feet += results[i].on_feet ? 1 : 0;
+    on_feet += results[i].landing.on_feet ? 1 : 0;
   }
   out["on_feet"] = on_feet;
   return out;

@@ -17,6 +17,10 @@ struct PlanConfig {
   int beam = 6;           // prefixes kept per period
   int refine_sweeps = 1;  // coordinate-descent passes over the best sequence
   int threads = 1;
+  // Sequences flown besides the beam's (felis eval --bound gives what the policy did, so the
+  // bound never ends above a landing the policy showed possible); the refinement starts from
+  // the best of all.
+  std::vector<std::vector<int>> seeds;
 };
 
 struct PlanResult {
