@@ -18,6 +18,7 @@ add_library(felis_sim STATIC
   src/policy_file.cpp
   src/closed_loop.cpp
   src/sarsa.cpp
+  src/symmetry.cpp
   src/trainer.cpp
   src/planner.cpp
   src/variation.cpp

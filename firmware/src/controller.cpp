@@ -74,6 +74,8 @@ FeatureVector Controller::Features(const Posture& p) const {
   f.Set(Feature::kYawRate, w[2].Convert<16>().raw());
   f.Set(Feature::kJoint1Rate, fb_[0].velocity_rad_s.raw());
   f.Set(Feature::kJoint2Rate, fb_[1].velocity_rad_s.raw());
+  // Every drop starts from the same height, so the decision index says how much fall is left.
+  f.Set(Feature::kDecision, static_cast<int32_t>(phase_tick_ / cfg_.policy_period_ticks));
   return f;
 }
 

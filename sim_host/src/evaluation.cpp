@@ -22,16 +22,16 @@ uint64_t CaseSeed(uint64_t seed, size_t case_index) {
 }
 
 std::vector<Flight> FlyCases(const std::vector<PostureDeg>& cases, uint64_t seed,
-                                    const Policy& policy, const CaseRobot& robot, int threads,
-                                    const std::function<void()>& on_case_done) {
+                             const Policy& policy, const CaseRobot& robot, int threads,
+                             const std::function<void()>& on_case_done) {
   std::vector<Flight> results(cases.size());
   const size_t workers = static_cast<size_t>(std::max(1, threads));
   std::mutex mu;
   auto work = [&](size_t w) {
     for (size_t i = w; i < cases.size(); i += workers) {
       const uint64_t case_seed = CaseSeed(seed, i);
-      results[i] =
-          FlyClosedLoop(robot(case_seed), {cases[i].psi_deg, cases[i].theta_deg, case_seed}, policy);
+      results[i] = FlyClosedLoop(robot(case_seed),
+                                 {cases[i].psi_deg, cases[i].theta_deg, case_seed}, policy);
       if (on_case_done) {
         std::lock_guard<std::mutex> lock(mu);
         on_case_done();

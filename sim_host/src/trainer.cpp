@@ -39,8 +39,10 @@ Trainer::Trainer(const RobotParams& params, const SarsaConfig& cfg, const fw::St
       q_(MakeQFunction(space, params.ActionCount(), cfg.q_init, cfg.prior_action)),
       sampler_(std::move(sampler)),
       params_sampler_(std::move(params_sampler)),
-      shape_(PolicyFromBytes(ExportPolicy(space, q_.q, params.controller), "training table",
-                             params)) {}
+      shape_(
+          PolicyFromBytes(ExportPolicy(space, q_.q, params.controller), "training table", params)) {
+  if (cfg.mirror) mirror_.emplace(space, params.controller.action_levels_deg);
+}
 
 void Trainer::Restore(QFunction q, std::vector<EpisodeResult> history) {
   q_ = std::move(q);
@@ -76,6 +78,8 @@ void Trainer::RunRound(int threads) {
   for (auto& t : pool) t.join();
   for (int i = 0; i < n; ++i) {  // episode order: independent of the thread count
     SarsaUpdate(cfg_, steps[i], results[i].reward, &q_, results[i].epsilon);
+    if (mirror_)
+      SarsaUpdate(cfg_, mirror_->Episode(steps[i]), results[i].reward, &q_, results[i].epsilon);
     history_.push_back(results[i]);
   }
 }

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "synthetic_table.hpp"
@@ -220,6 +221,37 @@ TEST(ControllerTest, ExtendedStateReadsJointAndRateFeatures) {
       EXPECT_EQ(out.telemetry.action, low * 5);
     }
   }
+}
+
+// The decision feature counts policy decisions since the release (0 at the release): a table
+// over it alone flies action k at decision k, and the last bin holds once the fall outlasts it.
+TEST(ControllerTest, DecisionFeatureCountsPolicyPeriodsSinceRelease) {
+  QTableSpec spec;
+  spec.space.num_dims = 1;
+  spec.space.dim[0] = StateDim{Feature::kDecision, false, 4, 0, 1};
+  spec.value_type = kValueInt8;
+  spec.num_levels = 5;
+  for (int s = 0; s < kNumServos; ++s) {
+    for (int l = 0; l < 5; ++l)
+      spec.levels_ba[s][l] = BinaryAngle::FromDegrees((l - 2) * 45).Signed();
+  }
+  ASSERT_EQ(NumStates(spec.space), 4u);
+  std::vector<int16_t> v(4 * 25, 0);
+  for (int s = 0; s < 4; ++s) v[s * 25 + 3 * s + 1] = 1;  // decision k flies action 3k + 1
+  std::vector<uint8_t> table(QTableBytes(spec));
+  ASSERT_EQ(WriteQTable(spec, v.data(), v.size(), table.data(), table.size()), table.size());
+  Rig rig(table);
+  for (int i = 0; i < 300; ++i) rig.Tick(kHeldAz);
+  std::vector<int> actions;
+  for (int k = 0; k < 602; ++k) {
+    const TickOutputs out = rig.Tick(0);
+    if (out.telemetry.phase != Phase::kFalling) continue;
+    if ((out.telemetry.tick - rig.c().release_tick()) % 100 == 0) {
+      EXPECT_EQ(out.telemetry.state_index, std::min<size_t>(actions.size(), 3u));
+      actions.push_back(out.telemetry.action);
+    }
+  }
+  EXPECT_EQ(actions, (std::vector<int>{1, 4, 7, 10, 10, 10}));
 }
 
 }  // namespace

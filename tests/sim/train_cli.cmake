@@ -35,6 +35,29 @@ foreach(f policy.qtab learning.csv q.f64)
     message(FATAL_ERROR "resumed run differs from the uninterrupted one in ${f}")
   endif()
 endforeach()
+# The same for an extended run that learns from mirror images too: the checkpoint keeps
+# --mirror (and the rest of the recipe), and the mirror changes what is learnt.
+set(ext --mode extended --episodes 200 --seed 3 --alpha 0.2 --lambda 0.8 --expected
+    --epsilon-start 0.1 --q-init 1.4)
+execute_process(COMMAND timeout --preserve-status -s INT 1.0 ${FELIS} train ${ext} --mirror
+                --threads 2 --checkpoint-every 0.2 --out ${WORK}/m1 RESULT_VARIABLE rc
+                ERROR_VARIABLE err)
+if(NOT rc EQUAL 130)
+  message(FATAL_ERROR "interrupted extended training should exit 130, got ${rc}: ${err}")
+endif()
+run(${FELIS} train --mode extended --resume ${WORK}/m1 --threads 1)
+run(${FELIS} train ${ext} --mirror --threads 2 --out ${WORK}/m2)
+run(${FELIS} train ${ext} --threads 2 --out ${WORK}/m3)
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/m1/q.f64 ${WORK}/m2/q.f64
+                RESULT_VARIABLE same)
+if(NOT same EQUAL 0)
+  message(FATAL_ERROR "resumed --mirror run differs from the uninterrupted one")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/m2/q.f64 ${WORK}/m3/q.f64
+                RESULT_VARIABLE same)
+if(same EQUAL 0)
+  message(FATAL_ERROR "--mirror made no difference to the learnt table")
+endif()
 # Bad input: clear errors.
 execute_process(COMMAND ${FELIS} train --resume ${WORK}/nothing RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(rc EQUAL 0 OR NOT err MATCHES "no checkpoint")

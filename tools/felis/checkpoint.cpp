@@ -62,6 +62,7 @@ nlohmann::json ConfigJson(const CheckpointMeta& meta) {
           {"gamma", c.gamma},
           {"lambda", c.lambda},
           {"expected", c.expected},
+          {"mirror", c.mirror},
           {"q_init", c.q_init},
           {"epsilon_start", c.epsilon_start},
           {"epsilon_end", c.epsilon_end},
@@ -106,6 +107,7 @@ CheckpointMeta LoadCheckpoint(const std::string& dir, felis::sim::QFunction* q,
     m.cfg.gamma = j.at("gamma").get<double>();
     m.cfg.lambda = j.at("lambda").get<double>();
     m.cfg.expected = j.at("expected").get<bool>();
+    m.cfg.mirror = j.value("mirror", false);  // absent from checkpoints before --mirror
     m.cfg.epsilon_start = j.at("epsilon_start").get<double>();
     m.cfg.epsilon_end = j.at("epsilon_end").get<double>();
     m.cfg.episodes = j.at("episodes").get<int>();

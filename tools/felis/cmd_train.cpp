@@ -90,6 +90,9 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
       ->check(CLI::Range(0.0, 1.0));
   app.add_flag("--expected", o->cfg.expected,
                "Expected Sarsa: bootstrap on the epsilon-greedy mean of the next state's values");
+  app.add_flag("--mirror", o->cfg.mirror,
+               "also learn from each episode's left-right mirror image (roll and servo 2 "
+               "negated): twice the data, exact but for servo 2's 3 mm lateral offset");
   app.add_option("--epsilon-start", o->cfg.epsilon_start, "exploration at the first episode")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));

@@ -22,8 +22,9 @@ enum class Feature : uint8_t {
   kYawRate = 7,     // about body z
   kJoint1Rate = 8,  // servo 1 measured velocity, rad/s Q16
   kJoint2Rate = 9,
+  kDecision = 10,  // policy decisions since release: 0 at the first (time left in the fall)
 };
-inline constexpr int kNumFeatures = 10;  // indexable by Feature value (0 unused)
+inline constexpr int kNumFeatures = 11;  // indexable by Feature value (0 unused)
 
 struct FeatureVector {
   int32_t value[kNumFeatures] = {};

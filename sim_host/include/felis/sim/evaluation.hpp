@@ -25,7 +25,7 @@ uint64_t CaseSeed(uint64_t seed, size_t case_index);
 // Case i flies with seed CaseSeed(seed, i) on `threads` threads; on_case_done runs
 // serialized after each case (progress).
 std::vector<Flight> FlyCases(const std::vector<PostureDeg>& cases, uint64_t seed,
-                                    const Policy& policy, const CaseRobot& robot, int threads,
-                                    const std::function<void()>& on_case_done = {});
+                             const Policy& policy, const CaseRobot& robot, int threads,
+                             const std::function<void()>& on_case_done = {});
 
 }  // namespace felis::sim

@@ -33,6 +33,7 @@ struct SarsaConfig {
   double q_init = 1.44;        // initial value of every entry (optimism explores)
   int prior_action = -1;       // if >= 0: starts kPriorBonus above q_init, so unvisited states
                                // command it (the firmware breaks ties by the lowest index)
+  bool mirror = false;         // also learn from each episode's mirror image (symmetry.hpp)
   int episodes = 5000;
   int batch = 4;  // episodes per round (see above)
   uint64_t seed = 1;

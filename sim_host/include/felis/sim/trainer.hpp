@@ -4,10 +4,12 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "felis/sim/policy_file.hpp"
 #include "felis/sim/sarsa.hpp"
+#include "felis/sim/symmetry.hpp"
 
 namespace felis::sim {
 
@@ -42,6 +44,7 @@ class Trainer {
   QFunction q_;
   InitialSampler sampler_;
   ParamsSampler params_sampler_;
+  std::optional<Mirror> mirror_;  // with cfg.mirror
   Policy shape_;  // a table with the state space and levels (values unused while training)
   std::vector<EpisodeResult> history_;
 };
