@@ -19,16 +19,17 @@ namespace {
 const std::vector<double> kLevels = {-90, -45, 0, 45, 90};
 
 TEST(Mirror, ExtendedStateBinsMapByHand) {
-  const fw::StateSpace s = ExtendedStateSpace();  // psi 16, theta 4, joint1 5, joint2 5
+  // psi 16, psi near upright 4, theta 4, joint 1 5, joint 2 5
+  const fw::StateSpace s = ExtendedStateSpace();
   const Mirror m(s, kLevels);
-  auto index = [](int psi, int theta, int j1, int j2) {
-    return static_cast<uint32_t>(((psi * 4 + theta) * 5 + j1) * 5 + j2);
+  auto index = [](int psi, int fine, int theta, int j1, int j2) {
+    return static_cast<uint32_t>((((psi * 4 + fine) * 4 + theta) * 5 + j1) * 5 + j2);
   };
-  // psi bin b = [-180 + 22.5 b, ...) mirrors to 15 - b; joint 2 bin j (centred on level j) to
-  // 4 - j; theta and joint 1 stay.
-  EXPECT_EQ(m.State(index(0, 1, 3, 0)), index(15, 1, 3, 4));
-  EXPECT_EQ(m.State(index(7, 2, 0, 1)), index(8, 2, 0, 3));
-  EXPECT_EQ(m.State(index(4, 3, 2, 2)), index(11, 3, 2, 2));
+  // psi bin b = [-180 + 22.5 b, ...) mirrors to 15 - b, the fine psi bin f = [-22.5 + 11.25 f,
+  // ...) to 3 - f, joint 2 bin j (centred on level j) to 4 - j; theta and joint 1 stay.
+  EXPECT_EQ(m.State(index(0, 0, 1, 3, 0)), index(15, 3, 1, 3, 4));
+  EXPECT_EQ(m.State(index(7, 1, 2, 0, 1)), index(8, 2, 2, 0, 3));
+  EXPECT_EQ(m.State(index(4, 0, 3, 2, 2)), index(11, 3, 3, 2, 2));
   for (uint32_t i = 0; i < fw::NumStates(s); ++i) ASSERT_EQ(m.State(m.State(i)), i) << i;
   // Action = level1 * 5 + level2: servo 2's level l becomes 4 - l.
   EXPECT_EQ(m.Action(0), 4);
@@ -55,10 +56,10 @@ TEST(Mirror, FeatureValuesMapToTheMirroredBin) {
 
 TEST(Mirror, AsymmetricBinsAreRefused) {
   fw::StateSpace s = ExtendedStateSpace();
-  s.dim[3].lo += 1 << 20;  // joint 2 bins no longer straddle zero evenly
+  s.dim[4].lo += 1 << 20;  // joint 2 bins no longer straddle zero evenly
   EXPECT_THROW(Mirror(s, kLevels), std::invalid_argument);
   s = ExtendedStateSpace();
-  s.dim[1].lo += 1 << 20;  // theta does not change sign: its bins may be anything
+  s.dim[2].lo += 1 << 20;  // theta does not change sign: its bins may be anything
   EXPECT_NO_THROW(Mirror(s, kLevels));
   EXPECT_THROW(Mirror(ExtendedStateSpace(), {-90, -45, 0, 45, 80}), std::invalid_argument);
 }

@@ -63,7 +63,8 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
   auto o = std::make_shared<TrainOptions>();
   app.add_option("--mode", o->mode,
                  "paper: the seed paper's Sarsa (psi x theta 32 x 32, from 180 deg); extended: "
-                 "psi x theta x joint angles (16 x 4 x 5 x 5), any roll and |pitch| <= 15 deg, "
+                 "psi x psi near upright x theta x joint angles (16 x 4 x 4 x 5 x 5), any roll and "
+                 "|pitch| <= 15 deg, "
                  "sensor noise, 10 % robot randomization")
       ->capture_default_str()
       ->check(CLI::IsMember({"paper", "extended"}));

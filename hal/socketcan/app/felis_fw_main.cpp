@@ -150,7 +150,9 @@ int main(int argc, char** argv) {
     board.SendHello(run_id);
     int hellos = 1;
     for (;;) {
-      const sc::TickStart t = board.BeginTick(100);
+      // 100 ms between hellos until the plant answers; then a step waits up to 2 s: lockstep
+      // has no deadline, and a VM sharing its host's cores can stall for more than 100 ms.
+      const sc::TickStart t = board.BeginTick(n == 0 ? 100 : 2000);
       if (t == sc::TickStart::kTimeout && n == 0 && hellos < 100) {
         board.SendHello(run_id);  // the plant may not be listening yet
         ++hellos;

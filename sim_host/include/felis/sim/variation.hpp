@@ -22,8 +22,11 @@ RobotParams RandomizeParams(RobotParams p, double pct, uint64_t seed);
 RobotParams WithoutSensorNoise(RobotParams p);
 
 // The extended state (the paper's future work: the joint state makes it closer to Markov):
-// psi 16 bins (wrapping), theta 4 bins over [-45, 45) deg (clamped), each joint angle 5 bins
-// centred on the action levels: 1600 states x 25 actions.
+// psi 16 bins (wrapping), psi again in 4 bins over [-22.5, 22.5) deg (clamped: near upright,
+// where the landing's roll error is decided, 11.25 deg bins instead of 22.5), theta 4 bins over
+// [-45, 45) deg (clamped), each joint angle 5 bins centred on the action levels. 6400 indices x
+// 25 actions; 18 of the 64 psi bin pairs can occur (the 16 coarse bins, the two at upright
+// split in two), so 1800 of the states.
 fw::StateSpace ExtendedStateSpace();
 
 }  // namespace felis::sim
