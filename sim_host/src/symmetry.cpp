@@ -12,9 +12,10 @@ namespace {
 // when 2 lo is a multiple of w, and in range (non-wrapping) when the bins straddle zero evenly.
 bool Symmetric(const fw::StateDim& d) {
   const int64_t two_lo = 2 * int64_t{d.lo};
-  if (two_lo % int64_t{d.width} != 0) return false;
-  if (d.wrap) return true;
-  return two_lo + int64_t{d.bins} * d.width == 0;
+  if (two_lo % int64_t{d.width} != 0) {
+    return false;
+  }
+  return d.wrap || two_lo + int64_t{d.bins} * d.width == 0;
 }
 
 uint16_t MirrorBin(const fw::StateDim& d, uint16_t b) {
@@ -33,7 +34,9 @@ bool MirrorNegates(fw::Feature f) {
 
 Mirror::Mirror(const fw::StateSpace& space, const std::vector<double>& levels_deg)
     : space_(space), num_levels_(static_cast<int>(levels_deg.size())) {
-  if (fw::NumStates(space) == 0) throw std::invalid_argument("mirror: invalid state space");
+  if (fw::NumStates(space) == 0) {
+    throw std::invalid_argument("mirror: invalid state space");
+  }
   for (int i = 0; i < space.num_dims; ++i) {
     const fw::StateDim& d = space.dim[i];
     if (MirrorNegates(d.feature) && !Symmetric(d)) {
@@ -72,7 +75,9 @@ uint16_t Mirror::Action(uint16_t action) const {
 std::vector<Step> Mirror::Episode(const std::vector<Step>& steps) const {
   std::vector<Step> out;
   out.reserve(steps.size());
-  for (const Step& s : steps) out.push_back({State(s.state), Action(s.action)});
+  for (const Step& s : steps) {
+    out.push_back({State(s.state), Action(s.action)});
+  }
   return out;
 }
 
