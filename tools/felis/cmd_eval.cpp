@@ -84,8 +84,6 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
         [&](uint64_t case_seed) { return CaseParams(params, *o, case_seed); }, threads,
         [&]() { progress.Update(++done); });
     progress.Finish();
-    std::vector<sim::LandingReport> results;
-    for (const sim::Flight& f : flights) results.push_back(f.landing);
     // The bound of each case: the open-loop search in the same robot (randomized as the case);
     // sensor noise does not matter to it (open loop).
     std::vector<double> bounds, gaps;
@@ -102,7 +100,7 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
             sim::PlanDrop(CaseParams(params, *o, case_seed),
                           {cases[i].psi_deg, cases[i].theta_deg, case_seed}, plan);
         bounds.push_back(best.landing.tilt_deg);
-        gaps.push_back(results[i].tilt_deg - best.landing.tilt_deg);
+        gaps.push_back(flights[i].landing.tilt_deg - best.landing.tilt_deg);
         bound_progress.Update(static_cast<long>(i + 1));
       }
       bound_progress.Finish();
@@ -111,7 +109,7 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
     int on_feet = 0;
     nlohmann::json jcases = nlohmann::json::array();
     for (size_t i = 0; i < cases.size(); ++i) {
-      const auto& r = results[i];
+      const sim::LandingReport& r = flights[i].landing;
       tilts.push_back(r.tilt_deg);
       on_feet += r.on_feet ? 1 : 0;
       jcases.push_back({{"psi0_deg", cases[i].psi_deg},
@@ -139,7 +137,7 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
                 "theta0 deg", "psi deg", "theta deg", "tilt deg", "on feet",
                 o->bound ? "  bound deg" : "");
     for (size_t i = 0; i < cases.size(); ++i) {
-      const auto& r = results[i];
+      const sim::LandingReport& r = flights[i].landing;
       std::printf("%10.1f %10.1f | %9.1f %9.1f %9.1f %8s", cases[i].psi_deg, cases[i].theta_deg,
                   r.psi_deg, r.theta_deg, r.tilt_deg, r.on_feet ? "yes" : "no");
       if (o->bound) std::printf(" %10.1f", bounds[i]);
