@@ -1,14 +1,26 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# The whole test suite: host build + ctest, then the Cortex-M4 and Cortex-M3 cross builds and
-# their ctest under qemu-system-arm. Stops at the first failing stage.
+# The whole test suite: host build + ctest; the firmware core and CAN tests again under ASan and
+# UBSan (host-asan: the code that parses bus frames and table files, where a memory error would
+# hide); then the Cortex-M4 and Cortex-M3 cross builds and their ctest under qemu-system-arm.
+# Stops at the first failing stage.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
-for preset in host cortex-m4 cortex-m3; do
+# Only these targets build under the sanitizers: the Bullet-based tests take minutes there.
+asan_targets=(felis_fw_tests felis_fw_noalloc_test can_codec_test can_socketcan_host_test
+              can_log_writer)
+for preset in host host-asan cortex-m4 cortex-m3; do
   if ! grep -q "\"name\": \"$preset\"" CMakePresets.json; then continue; fi
   echo "=== $preset: configure, build, test"
   cmake --preset "$preset" >/dev/null
-  cmake --build --preset "$preset" -j "$jobs"
-  ctest --preset "$preset"
+  if [[ $preset == host-asan ]]; then
+    cmake --build --preset "$preset" -j "$jobs" --target "${asan_targets[@]}"
+    # The fuzzer (built with ASan + UBSan already), the cross-build check and the benchmark
+    # smoke runs ran in the host stage.
+    ctest --preset "$preset" -L 'firmware|can' -LE 'fuzz|bench' -E 'cortexm3_build'
+  else
+    cmake --build --preset "$preset" -j "$jobs"
+    ctest --preset "$preset"
+  fi
 done
