@@ -46,8 +46,8 @@ fw::StateSpace ExtendedStateSpace() {
   fw::StateSpace s;
   s.num_dims = 5;
   s.dim[0] = {fw::Feature::kPsi, true, 16, INT32_MIN, 1u << 28};
-  s.dim[1] = {fw::Feature::kPsi, false, 4, DegToBa(-22.5), WidthBa(11.25)};
-  s.dim[2] = {fw::Feature::kTheta, false, 4, DegToBa(-45.0), WidthBa(22.5)};
+  s.dim[1] = {fw::Feature::kPsi, false, 8, DegToBa(-22.5), WidthBa(5.625)};
+  s.dim[2] = {fw::Feature::kTheta, false, 2, DegToBa(-22.5), WidthBa(22.5)};
   s.dim[3] = {fw::Feature::kJoint1, false, 5, DegToBa(-112.5), WidthBa(45.0)};
   s.dim[4] = {fw::Feature::kJoint2, false, 5, DegToBa(-112.5), WidthBa(45.0)};
   return s;

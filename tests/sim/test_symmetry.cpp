@@ -19,17 +19,17 @@ namespace {
 const std::vector<double> kLevels = {-90, -45, 0, 45, 90};
 
 TEST(Mirror, ExtendedStateBinsMapByHand) {
-  // psi 16, psi near upright 4, theta 4, joint 1 5, joint 2 5
+  // psi 16, psi near upright 8, theta 2, joint 1 5, joint 2 5
   const fw::StateSpace s = ExtendedStateSpace();
   const Mirror m(s, kLevels);
   auto index = [](int psi, int fine, int theta, int j1, int j2) {
-    return static_cast<uint32_t>((((psi * 4 + fine) * 4 + theta) * 5 + j1) * 5 + j2);
+    return static_cast<uint32_t>((((psi * 8 + fine) * 2 + theta) * 5 + j1) * 5 + j2);
   };
-  // psi bin b = [-180 + 22.5 b, ...) mirrors to 15 - b, the fine psi bin f = [-22.5 + 11.25 f,
-  // ...) to 3 - f, joint 2 bin j (centred on level j) to 4 - j; theta and joint 1 stay.
-  EXPECT_EQ(m.State(index(0, 0, 1, 3, 0)), index(15, 3, 1, 3, 4));
-  EXPECT_EQ(m.State(index(7, 1, 2, 0, 1)), index(8, 2, 2, 0, 3));
-  EXPECT_EQ(m.State(index(4, 0, 3, 2, 2)), index(11, 3, 3, 2, 2));
+  // psi bin b = [-180 + 22.5 b, ...) mirrors to 15 - b, the fine psi bin f = [-22.5 + 5.625 f,
+  // ...) to 7 - f, joint 2 bin j (centred on level j) to 4 - j; theta and joint 1 stay.
+  EXPECT_EQ(m.State(index(0, 0, 1, 3, 0)), index(15, 7, 1, 3, 4));
+  EXPECT_EQ(m.State(index(7, 1, 0, 0, 1)), index(8, 6, 0, 0, 3));
+  EXPECT_EQ(m.State(index(4, 2, 1, 2, 2)), index(11, 5, 1, 2, 2));
   for (uint32_t i = 0; i < fw::NumStates(s); ++i) ASSERT_EQ(m.State(m.State(i)), i) << i;
   // Action = level1 * 5 + level2: servo 2's level l becomes 4 - l.
   EXPECT_EQ(m.Action(0), 4);

@@ -22,11 +22,11 @@ RobotParams RandomizeParams(RobotParams p, double pct, uint64_t seed);
 RobotParams WithoutSensorNoise(RobotParams p);
 
 // The extended state (the paper's future work: the joint state makes it closer to Markov):
-// psi 16 bins (wrapping), psi again in 4 bins over [-22.5, 22.5) deg (clamped: near upright,
-// where the landing's roll error is decided, 11.25 deg bins instead of 22.5), theta 4 bins over
-// [-45, 45) deg (clamped), each joint angle 5 bins centred on the action levels. 6400 indices x
-// 25 actions; 18 of the 64 psi bin pairs can occur (the 16 coarse bins, the two at upright
-// split in two), so 1800 of the states.
+// psi 16 bins (wrapping), psi again in 8 bins over [-22.5, 22.5) deg (clamped: near upright,
+// where the landing's roll error is decided, 5.625 deg bins instead of 22.5), the sign of theta
+// (2 clamped bins split at 0: a drop's pitch stays near its start, DESIGN.md sec. 6), each joint
+// angle 5 bins centred on the action levels. 6400 indices x 25 actions; 22 of the 128 psi bin
+// pairs can occur (14 coarse bins, and the two at upright split in four), so 1100 of the states.
 fw::StateSpace ExtendedStateSpace();
 
 }  // namespace felis::sim
