@@ -57,15 +57,25 @@ int ParsePriorAction(const std::string& text, int num_actions) {
   return static_cast<int>(a);
 }
 
+// "16 x 8 x 2 x 5 x 5": the bins of each dimension, read from the space so --help follows it.
+std::string BinCounts(const fw::StateSpace& space) {
+  std::string out;
+  for (int i = 0; i < space.num_dims; ++i) {
+    out += (i > 0 ? " x " : "") + std::to_string(space.dim[i].bins);
+  }
+  return out;
+}
+
 }  // namespace
 
 Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
   auto o = std::make_shared<TrainOptions>();
   app.add_option("--mode", o->mode,
-                 "paper: the seed paper's Sarsa (psi x theta 32 x 32, from 180 deg); extended: "
-                 "psi x psi near upright x theta x joint angles (16 x 4 x 4 x 5 x 5), any roll and "
-                 "|pitch| <= 15 deg, "
-                 "sensor noise, 10 % robot randomization")
+                 "paper: the seed paper's Sarsa (psi x theta " + BinCounts(fw::PaperStateSpace()) +
+                     ", from 180 deg); extended: psi x psi near upright x sign of theta x joint "
+                     "angles (" +
+                     BinCounts(sim::ExtendedStateSpace()) +
+                     "), any roll and |pitch| <= 15 deg, sensor noise, 10 % robot randomization")
       ->capture_default_str()
       ->check(CLI::IsMember({"paper", "extended"}));
   app.add_option("--episodes", o->episodes, "episodes to train (default 5000)")
