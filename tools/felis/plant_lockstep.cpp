@@ -89,9 +89,10 @@ PlantRun RunLockstep(const sim::RobotParams& params, const PlantOptions& o) {
       throw std::runtime_error("plant: CAN send failed");
     uint32_t frames = 0;
     for (;;) {
-      if (!bus.Receive(&f, &ts, 2000000000)) {  // as felis-fw's wait for a step
+      if (!bus.Receive(&f, &ts, int64_t{can::kLockstepStepTimeoutMs} * 1000000)) {
         bus.SendControl(can::Encode(can::LockstepControl{can::LockstepOp::kAbort}));
-        throw std::runtime_error("plant: no DONE(" + std::to_string(k) + ") within 2 s");
+        throw std::runtime_error("plant: no DONE(" + std::to_string(k) + ") within " +
+                                 std::to_string(can::kLockstepStepTimeoutMs) + " ms");
       }
       if (dec.Decode(f, &m) != can::Status::kOk) {
         ++frames;  // a frame of the step all the same; the decoder counted the error

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "felis/can/ids.hpp"
 #include "felis/fw/controller.hpp"
 #include "felis/fw/qtable.hpp"
 #include "felis/fw/robot_constants.hpp"
@@ -150,9 +151,8 @@ int main(int argc, char** argv) {
     board.SendHello(run_id);
     int hellos = 1;
     for (;;) {
-      // 100 ms between hellos until the plant answers; then a step waits up to 2 s: lockstep
-      // has no deadline, and a VM sharing its host's cores can stall for more than 100 ms.
-      const sc::TickStart t = board.BeginTick(n == 0 ? 100 : 2000);
+      // 100 ms between hellos until the plant answers; then a step waits as long as the plant.
+      const sc::TickStart t = board.BeginTick(n == 0 ? 100 : felis::can::kLockstepStepTimeoutMs);
       if (t == sc::TickStart::kTimeout && n == 0 && hellos < 100) {
         board.SendHello(run_id);  // the plant may not be listening yet
         ++hellos;

@@ -33,5 +33,8 @@ inline constexpr uint32_t kTelemetryBusId = 0x103;
 inline constexpr uint32_t kLockstepSyncId = 0x7F0;     // plant -> controller: tick k ready
 inline constexpr uint32_t kLockstepDoneId = 0x7F1;     // controller -> plant: tick k answered
 inline constexpr uint32_t kLockstepControlId = 0x7F2;  // either way: hello / start / end
+// How long either side waits for the other's next lockstep frame before giving up. Lockstep has
+// no deadline; a VM sharing its host's cores has stalled for more than 100 ms.
+inline constexpr int kLockstepStepTimeoutMs = 2000;
 
 }  // namespace felis::can
