@@ -14,6 +14,22 @@ double LandingReward(const LandingReport& landing) {
   return r + (landing.on_feet ? 0.5 : 0.0);
 }
 
+double EpisodeReward(RewardKind kind, const LandingReport& landing, double theta0_deg) {
+  if (kind == RewardKind::kLanding || !landing.landed) return LandingReward(landing);
+  const double r = 1.0 - (landing.tilt_deg - std::fabs(theta0_deg)) / 45.0;
+  return r + (landing.on_feet ? 0.5 : 0.0);
+}
+
+const char* RewardName(RewardKind kind) {
+  return kind == RewardKind::kExcessTilt ? "excess-tilt" : "landing";
+}
+
+RewardKind RewardFromName(const std::string& name) {
+  if (name == "landing") return RewardKind::kLanding;
+  if (name == "excess-tilt") return RewardKind::kExcessTilt;
+  throw std::invalid_argument("reward " + name + " is not landing or excess-tilt");
+}
+
 uint16_t QFunction::Greedy(uint32_t s) const {
   uint16_t best = 0;
   for (uint16_t a = 1; a < num_actions; ++a) {

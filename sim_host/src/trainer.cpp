@@ -57,9 +57,8 @@ EpisodeResult Trainer::RunEpisode(int episode, std::vector<Step>* steps) const {
   const RobotParams robot = params_sampler_ ? params_sampler_(params_, seed) : params_;
   const Flight flight =
       FlyClosedLoop(robot, {start.psi_deg, start.theta_deg, seed}, shape_, {}, &selector);
-  EpisodeResult r{start.psi_deg, start.theta_deg, LandingReward(flight.landing), flight.landing,
-                  epsilon};
-  return r;
+  return {start.psi_deg, start.theta_deg,
+          EpisodeReward(cfg_.reward, flight.landing, start.theta_deg), flight.landing, epsilon};
 }
 
 void Trainer::RunRound(int threads) {

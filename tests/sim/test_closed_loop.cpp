@@ -157,5 +157,29 @@ TEST(Sarsa, PriorActionIsTheGreedyChoiceOfUnvisitedStates) {
   EXPECT_THROW(MakeQFunction(fw::PaperStateSpace(), 25, 0.0, 25), std::invalid_argument);
 }
 
+TEST(Sarsa, RewardsScoreTheLanding) {
+  LandingReport l;
+  l.landed = true;
+  l.on_feet = true;
+  l.psi_deg = -3.0;
+  l.theta_deg = 6.0;
+  l.tilt_deg = 7.0;
+  // The paper's critic: 1 - (3 + 6 + 7) / 270, + 0.5 on its feet; theta0 plays no part.
+  EXPECT_DOUBLE_EQ(EpisodeReward(RewardKind::kLanding, l, 12.0), 1.5 - 16.0 / 270.0);
+  EXPECT_DOUBLE_EQ(EpisodeReward(RewardKind::kLanding, l, 0.0), LandingReward(l));
+  // Excess tilt: only what exceeds |theta0| costs, 1/45 per degree; below it is a bonus.
+  EXPECT_DOUBLE_EQ(EpisodeReward(RewardKind::kExcessTilt, l, -7.0), 1.5);
+  EXPECT_DOUBLE_EQ(EpisodeReward(RewardKind::kExcessTilt, l, 2.5), 1.5 - 4.5 / 45.0);
+  EXPECT_GT(EpisodeReward(RewardKind::kExcessTilt, l, 9.0), 1.5);
+  l.on_feet = false;
+  EXPECT_DOUBLE_EQ(EpisodeReward(RewardKind::kExcessTilt, l, 7.0), 1.0);
+  l.landed = false;  // never landed: -1 whatever the angles
+  EXPECT_DOUBLE_EQ(EpisodeReward(RewardKind::kExcessTilt, l, 7.0), -1.0);
+  EXPECT_DOUBLE_EQ(EpisodeReward(RewardKind::kLanding, l, 7.0), -1.0);
+  EXPECT_EQ(RewardFromName(RewardName(RewardKind::kExcessTilt)), RewardKind::kExcessTilt);
+  EXPECT_EQ(RewardFromName("landing"), RewardKind::kLanding);
+  EXPECT_THROW(RewardFromName("tilt"), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace felis::sim

@@ -36,9 +36,9 @@ foreach(f policy.qtab learning.csv q.f64)
   endif()
 endforeach()
 # The same for an extended run that learns from mirror images too: the checkpoint keeps
-# --mirror (and the rest of the recipe), and the mirror changes what is learnt.
+# --mirror and --reward (and the rest of the recipe), and the mirror changes what is learnt.
 set(ext --mode extended --episodes 200 --seed 3 --alpha 0.2 --lambda 0.8 --expected
-    --epsilon-start 0.1 --q-init 1.4)
+    --epsilon-start 0.1 --q-init 1.4 --reward excess-tilt)
 execute_process(COMMAND timeout --preserve-status -s INT 1.0 ${FELIS} train ${ext} --mirror
                 --threads 2 --checkpoint-every 0.2 --out ${WORK}/m1 RESULT_VARIABLE rc
                 ERROR_VARIABLE err)
@@ -103,4 +103,39 @@ execute_process(COMMAND python3 -c "import sys; t,b,g=map(float,sys.argv[1:]); s
                 ${tilt} ${bound} ${gap} RESULT_VARIABLE same)
 if(NOT same EQUAL 0)
   message(FATAL_ERROR "median_gap_deg ${gap} is not tilt ${tilt} - bound ${bound}")
+endif()
+# --bound-seed: another policy's actions seed the search, so the bound is at least as good as
+# that policy. From (90, 0) the paper policy falls on its side and a beam of 1 without refinement
+# finds about 19 deg; the extended policy lands at about 6 deg, and its actions replayed open
+# loop in the same robot land within a degree or two of that.
+file(WRITE ${WORK}/side.txt "90,0\n")
+foreach(variant plain seeded)
+  set(extra "")
+  if(variant STREQUAL "seeded")
+    set(extra --bound-seed extended)
+  endif()
+  execute_process(COMMAND ${FELIS} eval --policy paper --initial ${WORK}/side.txt --bound --refine 0
+                          --json ${extra} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "eval --bound ${extra}: ${rc} ${err}")
+  endif()
+  string(JSON bound_${variant} GET "${out}" cases 0 bound_tilt_deg)
+endforeach()
+execute_process(COMMAND ${FELIS} eval --policy extended --initial ${WORK}/side.txt --json
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+string(JSON ext_tilt GET "${out}" cases 0 tilt_deg)
+execute_process(COMMAND python3 -c "import sys; p,s,e=map(float,sys.argv[1:]); sys.exit(0 if s < p - 5 and s < e + 3 else 1)"
+                ${bound_plain} ${bound_seeded} ${ext_tilt} RESULT_VARIABLE ok)
+if(NOT ok EQUAL 0)
+  message(FATAL_ERROR "bound ${bound_plain} deg, seeded with extended ${bound_seeded} deg, extended flies ${ext_tilt} deg")
+endif()
+execute_process(COMMAND ${FELIS} eval --bound-seed paper --initial random:2 RESULT_VARIABLE rc
+                ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "--bound-seed needs --bound")
+  message(FATAL_ERROR "--bound-seed without --bound: ${rc} ${err}")
+endif()
+execute_process(COMMAND ${FELIS} eval --bound --bound-seed ${WORK}/corrupt.qtab --initial ${WORK}/side.txt
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "corrupt.qtab")
+  message(FATAL_ERROR "--bound-seed with a corrupt table: ${rc} ${err}")
 endif()

@@ -58,6 +58,7 @@ nlohmann::json ConfigJson(const CheckpointMeta& meta) {
   return {{"mode", meta.mode},
           {"sensor_noise", meta.sensor_noise},
           {"prior_action", c.prior_action},
+          {"reward", felis::sim::RewardName(c.reward)},
           {"alpha", c.alpha},
           {"gamma", c.gamma},
           {"lambda", c.lambda},
@@ -103,6 +104,8 @@ CheckpointMeta LoadCheckpoint(const std::string& dir, felis::sim::QFunction* q,
   CheckpointMeta m;
   try {
     m.mode = j.at("mode").get<std::string>();
+    // Absent from checkpoints before --reward; RewardFromName throws on an unknown name.
+    m.cfg.reward = felis::sim::RewardFromName(j.value("reward", std::string("landing")));
     m.cfg.alpha = j.at("alpha").get<double>();
     m.cfg.gamma = j.at("gamma").get<double>();
     m.cfg.lambda = j.at("lambda").get<double>();

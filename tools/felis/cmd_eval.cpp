@@ -23,6 +23,7 @@ struct EvalOptions {
   int threads = 0;
   bool json = false;
   bool bound = false;
+  std::vector<std::string> bound_seed_policies;  // their actions seed the bound's search too
   // Beam 1, the policy's own actions, then one refinement sweep from the best: about 450
   // sequences per case.
   sim::PlanConfig plan{1, 1, 1, {}};
@@ -40,6 +41,12 @@ double Percentile(std::vector<double> v, double q) {
   const size_t lo = static_cast<size_t>(std::floor(idx));
   const size_t hi = std::min(lo + 1, v.size() - 1);
   return v[lo] + (v[hi] - v[lo]) * (idx - static_cast<double>(lo));
+}
+
+std::vector<int> ActionsOf(const sim::Flight& flight) {
+  std::vector<int> actions;
+  for (const sim::PolicyDecision& d : flight.decisions) actions.push_back(d.action);
+  return actions;
 }
 
 }  // namespace
@@ -63,6 +70,11 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
   app.add_flag("--bound", o->bound,
                "also search each case's physical bound (felis plan in the case's robot) and "
                "report the policy's gap to it");
+  app.add_option("--bound-seed", o->bound_seed_policies,
+                 "with --bound: also fly this policy (paper, extended or a file; repeatable) on "
+                 "each case and start the search from its actions as well, so the bound is at "
+                 "least as good as every policy compared")
+      ->expected(1);
   app.add_option("--beam", o->plan.beam, "with --bound: beam width of the search")
       ->capture_default_str()
       ->check(CLI::Range(1, 200));
@@ -71,8 +83,15 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
       ->check(CLI::Range(0, 10));
   app.add_flag("--json", o->json, "print the cases and a summary as JSON");
   return [&common, o]() {
+    if (!o->bound_seed_policies.empty() && !o->bound) {
+      throw std::runtime_error("--bound-seed needs --bound");
+    }
     const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
     const sim::Policy policy = sim::LoadPolicy(o->policy, params);
+    std::vector<sim::Policy> seed_policies;  // loaded before any flying: a bad file fails fast
+    for (const std::string& name : o->bound_seed_policies) {
+      seed_policies.push_back(sim::LoadPolicy(name, params));
+    }
     const std::vector<sim::PostureDeg> cases = InitialConditions(o->initial, o->seed);
     const int threads = o->threads > 0
                             ? o->threads
@@ -84,6 +103,18 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
         [&](uint64_t case_seed) { return CaseParams(params, *o, case_seed); }, threads,
         [&]() { progress.Update(++done); });
     progress.Finish();
+    // The other policies' flights, in the same robots (same case seeds) as this one's.
+    std::vector<std::vector<sim::Flight>> seed_flights;
+    for (size_t k = 0; k < seed_policies.size(); ++k) {
+      const sim::Policy& other = seed_policies[k];
+      Progress other_progress("fly " + o->bound_seed_policies[k], static_cast<long>(cases.size()));
+      long other_done = 0;
+      seed_flights.push_back(sim::FlyCases(
+          cases, o->seed, other,
+          [&](uint64_t case_seed) { return CaseParams(params, *o, case_seed); }, threads,
+          [&]() { other_progress.Update(++other_done); }));
+      other_progress.Finish();
+    }
     // The bound of each case: the open-loop search in the same robot (randomized as the case);
     // sensor noise does not matter to it (open loop).
     std::vector<double> bounds, gaps;
@@ -94,8 +125,8 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
       for (size_t i = 0; i < cases.size(); ++i) {
         const uint64_t case_seed = sim::CaseSeed(o->seed, i);  // the robot case i flew
         // What the policy did is a candidate too: the best controller does at least as well.
-        plan.seeds = {{}};
-        for (const sim::PolicyDecision& d : flights[i].decisions) plan.seeds[0].push_back(d.action);
+        plan.seeds = {ActionsOf(flights[i])};
+        for (const auto& other : seed_flights) plan.seeds.push_back(ActionsOf(other[i]));
         const sim::PlanResult best =
             sim::PlanDrop(CaseParams(params, *o, case_seed),
                           {cases[i].psi_deg, cases[i].theta_deg, case_seed}, plan);

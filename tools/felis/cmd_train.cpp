@@ -33,6 +33,7 @@ struct TrainOptions {
   double checkpoint_s = 10.0;
   std::string noise = "auto";
   std::string prior_action = "centre";
+  std::string reward = "landing";
   sim::SarsaConfig cfg;
 };
 
@@ -92,6 +93,12 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
   app.add_option("--alpha", o->cfg.alpha, "Sarsa step size")
       ->capture_default_str()
       ->check(CLI::Range(1e-6, 1.0));
+  app.add_option("--reward", o->reward,
+                 "landing reward: landing (the paper's: 1 - (|psi| + |theta| + tilt) / 270 deg) or "
+                 "excess-tilt (1 - (tilt - |theta0|) / 45 deg: the pitch the body cannot correct "
+                 "taken out); both + 0.5 on its feet, -1 if it never lands")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"landing", "excess-tilt"}));
   app.add_option("--gamma", o->cfg.gamma, "discount per policy period")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
@@ -138,6 +145,7 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
     const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
     sim::SarsaConfig cfg = o->cfg;
     cfg.seed = o->seed;
+    cfg.reward = sim::RewardFromName(o->reward);
     if (o->episodes > 0) cfg.episodes = o->episodes;
     const bool extended = o->mode == "extended";
     cfg.prior_action = ParsePriorAction(o->prior_action, params.ActionCount());

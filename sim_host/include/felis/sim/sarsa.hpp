@@ -1,8 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Tabular Sarsa (Sutton & Barto, 2nd ed., sec. 6.4) over the firmware's own state index: the
 // learner explores through fw::ActionSelector, so it sees exactly the state the flying
-// controller computes from raw IMU counts. Reward only at landing (the paper's critic):
-//   R = 1 - (|psi| + |theta| + tilt) / 270 deg, + 0.5 if on its feet.
+// controller computes from raw IMU counts. Reward only at landing (EpisodeReward below).
 //
 // Determinism with threads: episodes run in rounds of `batch` episodes that all read the
 // table as it was at the round's start; their updates are then applied in episode order. The
@@ -23,7 +22,16 @@ namespace felis::sim {
 // The defaults are the recipe of the committed paper-mode policy (config/policies/README.md):
 // greedy Sarsa (epsilon 0) explores by optimism alone; in the paper's noise-free, deterministic
 // fall, alpha = 1 makes each entry the value of what last followed it.
+// The landing reward (both + 0.5 if on its feet, -1 if it never landed):
+//   kLanding (the paper's critic): 1 - (|psi| + |theta| + tilt) / 270 deg;
+//   kExcessTilt: 1 - (tilt - |theta0|) / 45 deg. The pitch this body cannot correct (DESIGN.md
+//     sec. 6: the best landing tilt is about |theta0|) is taken out as a per-episode baseline.
+//     theta0 is fixed before the first decision, so it shifts every action's value in a state
+//     alike and only removes variance; the slope is 6x kLanding's per degree of tilt.
+enum class RewardKind : uint8_t { kLanding, kExcessTilt };
+
 struct SarsaConfig {
+  RewardKind reward = RewardKind::kLanding;
   double alpha = 1.0;          // step size
   double gamma = 1.0;          // discount per policy period (0.1 s)
   double lambda = 0.0;         // eligibility-trace decay: 0 is one-step Sarsa, 1 Monte Carlo
@@ -46,7 +54,13 @@ struct EpisodeResult {
   double epsilon;
 };
 
-double LandingReward(const LandingReport& landing);
+double LandingReward(const LandingReport& landing);  // kLanding
+// The reward of an episode that started at pitch theta0_deg.
+double EpisodeReward(RewardKind kind, const LandingReport& landing, double theta0_deg);
+// "landing" / "excess-tilt" (the --reward values), and back; RewardFromName throws
+// std::invalid_argument on another name.
+const char* RewardName(RewardKind kind);
+RewardKind RewardFromName(const std::string& name);
 
 // The table being learnt: num_states x num_actions doubles, row-major, zero-initialised.
 struct QFunction {
