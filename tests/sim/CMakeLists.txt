@@ -34,3 +34,11 @@ add_test(NAME felis_train_reproduces_paper COMMAND ${CMAKE_COMMAND} -DFELIS=$<TA
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/train_paper
          -DPOLICIES=${CMAKE_SOURCE_DIR}/config/policies -P ${CMAKE_CURRENT_SOURCE_DIR}/train_repro.cmake)
 set_tests_properties(felis_train_reproduces_paper PROPERTIES LABELS "sim;cli;train" TIMEOUT 1200)
+
+# The committed extended policy's run is too long for CI: its first episodes, line for line.
+add_test(NAME felis_train_reproduces_extended_start COMMAND ${CMAKE_COMMAND}
+         -DFELIS=$<TARGET_FILE:felis> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/train_extended
+         -DPOLICIES=${CMAKE_SOURCE_DIR}/config/policies
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/train_repro_extended.cmake)
+set_tests_properties(felis_train_reproduces_extended_start PROPERTIES LABELS "sim;cli;train"
+                     TIMEOUT 120)
