@@ -33,6 +33,32 @@ std::vector<LandingReport> EvaluateSequences(const RobotParams& params, const Dr
   return out;
 }
 
+PlanResult RefineSequence(const RobotParams& params, const DropSetup& setup, PlanResult start,
+                          int sweeps, int threads, const std::function<void(long)>& on_batch) {
+  const int actions = params.ActionCount();
+  double best_cost = PlanCost(start.landing);
+  for (int sweep = 0; sweep < sweeps && !start.actions.empty(); ++sweep) {
+    for (size_t k = 0; k < start.actions.size(); ++k) {
+      std::vector<std::vector<int>> candidates;
+      for (int a = 0; a < actions; ++a) {
+        candidates.push_back(start.actions);
+        candidates.back()[k] = a;
+      }
+      const std::vector<LandingReport> r = EvaluateSequences(params, setup, candidates, threads);
+      start.evaluations += static_cast<long>(candidates.size());
+      for (int a = 0; a < actions; ++a) {
+        if (PlanCost(r[a]) < best_cost) {
+          best_cost = PlanCost(r[a]);
+          start.actions = candidates[a];
+          start.landing = r[a];
+        }
+      }
+      if (on_batch) on_batch(static_cast<long>(candidates.size()));
+    }
+  }
+  return start;
+}
+
 PlanResult PlanDrop(const RobotParams& params, const DropSetup& setup, const PlanConfig& cfg,
                     const std::function<void(long, long)>& progress) {
   const int actions = params.ActionCount();
@@ -40,11 +66,13 @@ PlanResult PlanDrop(const RobotParams& params, const DropSetup& setup, const Pla
   const LandingReport still = RunOpenLoopDrop(params, setup, {});
   const int periods =
       std::max(1, static_cast<int>(std::ceil(still.fall_time_s / params.drop.policy_dt_s)));
+  const long starts = 1 + static_cast<long>(cfg.seeds.size());
   const long total = static_cast<long>(periods) * cfg.beam * actions +
                      static_cast<long>(cfg.seeds.size()) +
-                     static_cast<long>(cfg.refine_sweeps) * periods * actions;
-  PlanResult best;
-  best.landing = still;
+                     starts * cfg.refine_sweeps * periods * actions;
+  long evaluations = 0;
+  PlanResult beam_best;
+  beam_best.landing = still;
   double best_cost = PlanCost(still);
   std::vector<std::vector<int>> beam = {{}};
   for (int k = 0; k < periods; ++k) {
@@ -56,7 +84,7 @@ PlanResult PlanDrop(const RobotParams& params, const DropSetup& setup, const Pla
       }
     }
     const std::vector<LandingReport> r = EvaluateSequences(params, setup, candidates, cfg.threads);
-    best.evaluations += static_cast<long>(candidates.size());
+    evaluations += static_cast<long>(candidates.size());
     std::vector<size_t> order(candidates.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(),
@@ -67,42 +95,34 @@ PlanResult PlanDrop(const RobotParams& params, const DropSetup& setup, const Pla
     }
     if (PlanCost(r[order[0]]) < best_cost) {
       best_cost = PlanCost(r[order[0]]);
-      best.actions = candidates[order[0]];
-      best.landing = r[order[0]];
+      beam_best.actions = candidates[order[0]];
+      beam_best.landing = r[order[0]];
     }
-    if (progress) progress(best.evaluations, total);
+    if (progress) progress(evaluations, total);
   }
+  // The refinement starts from the beam's best and from every seed in turn (each descends to its
+  // own local optimum; felis eval --bound seeds with the policies compared), best of all wins.
+  std::vector<PlanResult> starts_list = {beam_best};
   if (!cfg.seeds.empty()) {
     const std::vector<LandingReport> r = EvaluateSequences(params, setup, cfg.seeds, cfg.threads);
-    best.evaluations += static_cast<long>(cfg.seeds.size());
-    for (size_t i = 0; i < r.size(); ++i) {
-      if (PlanCost(r[i]) < best_cost) {
-        best_cost = PlanCost(r[i]);
-        best.actions = cfg.seeds[i];
-        best.landing = r[i];
-      }
+    evaluations += static_cast<long>(cfg.seeds.size());
+    for (size_t i = 0; i < r.size(); ++i) starts_list.push_back({cfg.seeds[i], r[i], 0});
+  }
+  PlanResult best;
+  best.landing = still;
+  best_cost = PlanCost(still);
+  for (const PlanResult& s : starts_list) {
+    const PlanResult refined =
+        RefineSequence(params, setup, s, cfg.refine_sweeps, cfg.threads, [&](long n) {
+          evaluations += n;
+          if (progress) progress(evaluations, total);
+        });
+    if (PlanCost(refined.landing) < best_cost) {  // ties keep the earlier start
+      best_cost = PlanCost(refined.landing);
+      best = refined;
     }
   }
-  for (int sweep = 0; sweep < cfg.refine_sweeps && !best.actions.empty(); ++sweep) {
-    for (size_t k = 0; k < best.actions.size(); ++k) {
-      std::vector<std::vector<int>> candidates;
-      for (int a = 0; a < actions; ++a) {
-        candidates.push_back(best.actions);
-        candidates.back()[k] = a;
-      }
-      const std::vector<LandingReport> r =
-          EvaluateSequences(params, setup, candidates, cfg.threads);
-      best.evaluations += static_cast<long>(candidates.size());
-      for (int a = 0; a < actions; ++a) {
-        if (PlanCost(r[a]) < best_cost) {
-          best_cost = PlanCost(r[a]);
-          best.actions = candidates[a];
-          best.landing = r[a];
-        }
-      }
-      if (progress) progress(best.evaluations, total);
-    }
-  }
+  best.evaluations = evaluations;
   return best;
 }
 

@@ -4,8 +4,10 @@
 // right a robot whose unactuated drop is already a landing on its feet any worse.
 #include <gtest/gtest.h>
 
+#include "felis/sim/evaluation.hpp"
 #include "felis/sim/open_loop.hpp"
 #include "felis/sim/planner.hpp"
+#include "felis/sim/variation.hpp"
 
 namespace felis::sim {
 namespace {
@@ -46,6 +48,31 @@ TEST(Planner, ASeedBetterThanTheBeamIsTheResult) {
   EXPECT_EQ(seeded.actions, refined.actions);
   EXPECT_EQ(seeded.landing.tilt_deg, refined.landing.tilt_deg);
   EXPECT_EQ(seeded.evaluations, greedy.evaluations + 1);
+}
+
+// Each start descends to its own local optimum, so the refinement runs from the beam's best and
+// from every seed. The case: random:50 case 47 of `felis eval --randomize 10` (seed 1), its
+// robot, and the actions the extended and paper tables flew there (12 and 71 deg as flown).
+// The extended table's actions are the best start (9.7 deg, better than the beam's), but
+// refined they stop at 9.4 deg, where the beam's own best refines to 6.6 deg.
+TEST(Planner, RefinementRunsFromEverySeed) {
+  const uint64_t case_seed = CaseSeed(1, 47);
+  const RobotParams p = RandomizeParams(DefaultRobotParams(), 10.0, case_seed);
+  const DropSetup drop{157.58400139070432, 7.205559435675735, case_seed};
+  PlanConfig cfg;
+  cfg.beam = 1;
+  cfg.refine_sweeps = 1;
+  cfg.threads = 2;
+  const PlanResult plain = PlanDrop(p, drop, cfg);  // no seeds: refined from the beam's best
+  cfg.seeds = {{21, 3, 10, 18, 4, 2, 15, 6, 14}, {21, 23, 3, 2, 2, 0, 12, 1, 12}};
+  const PlanResult seeded = PlanDrop(p, drop, cfg);
+  cfg.refine_sweeps = 0;
+  const PlanResult best_start = PlanDrop(p, drop, cfg);
+  ASSERT_EQ(best_start.actions, cfg.seeds[0]);
+  const PlanResult from_best_start = RefineSequence(p, drop, best_start, 1, 2);
+  EXPECT_LT(plain.landing.tilt_deg, from_best_start.landing.tilt_deg - 2.0);
+  EXPECT_EQ(seeded.landing.tilt_deg, plain.landing.tilt_deg);
+  EXPECT_EQ(seeded.actions, plain.actions);
 }
 
 TEST(Planner, EvaluationsAreIndependentOfThreads) {

@@ -17,9 +17,9 @@ struct PlanConfig {
   int beam = 6;           // prefixes kept per period
   int refine_sweeps = 1;  // coordinate-descent passes over the best sequence
   int threads = 1;
-  // Sequences flown besides the beam's (felis eval --bound gives what the policy did, so the
-  // bound never ends above a landing the policy showed possible); the refinement starts from
-  // the best of all.
+  // Sequences flown besides the beam's (felis eval --bound gives what the policies did, so the
+  // bound never ends above a landing a policy showed possible). The refinement runs from the
+  // beam's best and from each seed, and the best of all is the result.
   std::vector<std::vector<int>> seeds;
 };
 
@@ -36,6 +36,12 @@ double PlanCost(const LandingReport& landing);
 std::vector<LandingReport> EvaluateSequences(const RobotParams& params, const DropSetup& setup,
                                              const std::vector<std::vector<int>>& sequences,
                                              int threads);
+
+// Coordinate descent from `start` (its actions and their landing): each sweep tries all actions
+// at each period in turn and keeps any improvement. evaluations grows by what it flew;
+// on_batch(n) after each batch of n flights.
+PlanResult RefineSequence(const RobotParams& params, const DropSetup& setup, PlanResult start,
+                          int sweeps, int threads, const std::function<void(long)>& on_batch = {});
 
 // progress(done, total) is called from the calling thread after each batch.
 PlanResult PlanDrop(const RobotParams& params, const DropSetup& setup, const PlanConfig& cfg,
