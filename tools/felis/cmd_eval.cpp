@@ -24,8 +24,9 @@ struct EvalOptions {
   bool json = false;
   bool bound = false;
   std::vector<std::string> bound_seed_policies;  // their actions seed the bound's search too
-  // Beam 1, the policy's own actions, then one refinement sweep from the best: about 450
-  // sequences per case.
+  // Beam 1 (225 sequences), the policy's own actions, then one refinement sweep (225) from the
+  // beam's best and one from each flown sequence: about 680 sequences per case with no
+  // --bound-seed.
   sim::PlanConfig plan{1, 1, 1, {}};
 };
 

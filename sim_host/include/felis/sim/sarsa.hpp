@@ -19,17 +19,18 @@
 
 namespace felis::sim {
 
-// The defaults are the recipe of the committed paper-mode policy (config/policies/README.md):
-// greedy Sarsa (epsilon 0) explores by optimism alone; in the paper's noise-free, deterministic
-// fall, alpha = 1 makes each entry the value of what last followed it.
 // The landing reward (both + 0.5 if on its feet, -1 if it never landed):
 //   kLanding (the paper's critic): 1 - (|psi| + |theta| + tilt) / 270 deg;
 //   kExcessTilt: 1 - (tilt - |theta0|) / 45 deg. The pitch this body cannot correct (DESIGN.md
 //     sec. 6: the best landing tilt is about |theta0|) is taken out as a per-episode baseline.
-//     theta0 is fixed before the first decision, so it shifts every action's value in a state
-//     alike and only removes variance; the slope is 6x kLanding's per degree of tilt.
+//     theta0 is fixed before the first decision, so under Monte Carlo returns (lambda 1) it
+//     shifts every action's value in a state alike and only removes variance; with bootstrapped
+//     targets it is close to that, not exact. The slope is 6x kLanding's per degree of tilt.
 enum class RewardKind : uint8_t { kLanding, kExcessTilt };
 
+// The defaults are the recipe of the committed paper-mode policy (config/policies/README.md):
+// greedy Sarsa (epsilon 0) explores by optimism alone; in the paper's noise-free, deterministic
+// fall, alpha = 1 makes each entry the value of what last followed it.
 struct SarsaConfig {
   RewardKind reward = RewardKind::kLanding;
   double alpha = 1.0;          // step size
