@@ -97,24 +97,20 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
     const int threads = o->threads > 0
                             ? o->threads
                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    Progress progress("eval", static_cast<long>(cases.size()));
-    long done = 0;
-    const std::vector<sim::Flight> flights = sim::FlyCases(
-        cases, o->seed, policy,
-        [&](uint64_t case_seed) { return CaseParams(params, *o, case_seed); }, threads,
-        [&]() { progress.Update(++done); });
-    progress.Finish();
-    // The other policies' flights, in the same robots (same case seeds) as this one's.
+    // Every policy flies the same cases in the same robots (same case seeds).
+    auto fly = [&](const sim::Policy& p, const std::string& label) {
+      Progress progress(label, static_cast<long>(cases.size()));
+      long done = 0;
+      std::vector<sim::Flight> out = sim::FlyCases(
+          cases, o->seed, p, [&](uint64_t case_seed) { return CaseParams(params, *o, case_seed); },
+          threads, [&]() { progress.Update(++done); });
+      progress.Finish();
+      return out;
+    };
+    const std::vector<sim::Flight> flights = fly(policy, "eval");
     std::vector<std::vector<sim::Flight>> seed_flights;
     for (size_t k = 0; k < seed_policies.size(); ++k) {
-      const sim::Policy& other = seed_policies[k];
-      Progress other_progress("fly " + o->bound_seed_policies[k], static_cast<long>(cases.size()));
-      long other_done = 0;
-      seed_flights.push_back(sim::FlyCases(
-          cases, o->seed, other,
-          [&](uint64_t case_seed) { return CaseParams(params, *o, case_seed); }, threads,
-          [&]() { other_progress.Update(++other_done); }));
-      other_progress.Finish();
+      seed_flights.push_back(fly(seed_policies[k], "fly " + o->bound_seed_policies[k]));
     }
     // The bound of each case: the open-loop search in the same robot (randomized as the case);
     // sensor noise does not matter to it (open loop).
