@@ -20,6 +20,7 @@ add_library(felis_sim STATIC
   src/sarsa.cpp
   src/symmetry.cpp
   src/trainer.cpp
+  src/rollout.cpp
   src/planner.cpp
   src/variation.cpp
   src/evaluation.cpp)

@@ -9,6 +9,8 @@ add_executable(felis
   felis/cmd_params.cpp
   felis/cmd_train.cpp
   felis/cmd_eval.cpp
+  felis/cmd_improve.cpp
+  felis/improve_checkpoint.cpp
   felis/initial_conditions.cpp
   felis/cmd_plan.cpp
   felis/cmd_plant.cpp
@@ -16,6 +18,7 @@ add_executable(felis
   felis/plant_lockstep.cpp
   felis/plant_realtime.cpp
   felis/checkpoint.cpp
+  felis/run_control.cpp
   felis/progress.cpp
   felis/cmd_demo.cpp
   felis/demo_data.cpp

@@ -7,7 +7,8 @@ add_executable(test_sim
   test_imu.cpp
   test_closed_loop.cpp
   test_planner.cpp
-  test_symmetry.cpp)
+  test_symmetry.cpp
+  test_rollout.cpp)
 target_link_libraries(test_sim PRIVATE felis_sim GTest::gtest_main felis_warnings)
 target_compile_definitions(test_sim PRIVATE FELIS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "sim")
@@ -28,6 +29,11 @@ add_test(NAME felis_train_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:fel
          -P ${CMAKE_CURRENT_SOURCE_DIR}/train_cli.cmake)
 set_tests_properties(felis_train_cli PROPERTIES LABELS "sim;cli" TIMEOUT 300)
 
+add_test(NAME felis_improve_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/improve -DPOLICIES=${CMAKE_SOURCE_DIR}/config/policies
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/improve_cli.cmake)
+set_tests_properties(felis_improve_cli PROPERTIES LABELS "sim;cli" TIMEOUT 600)
+
 # The committed paper-mode policy is what `felis train --mode paper` (all defaults) trains: the
 # whole 5000-episode run, compared byte for byte (about 4 min on 2 cores).
 add_test(NAME felis_train_reproduces_paper COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
@@ -42,3 +48,4 @@ add_test(NAME felis_train_reproduces_extended_start COMMAND ${CMAKE_COMMAND}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/train_repro_extended.cmake)
 set_tests_properties(felis_train_reproduces_extended_start PROPERTIES LABELS "sim;cli;train"
                      TIMEOUT 120)
+

@@ -1,16 +1,7 @@
 # SPDX-License-Identifier: MIT
 # felis drop: good input works and prints the JSON keys; bad input fails with a clear message.
+include(${CMAKE_CURRENT_LIST_DIR}/cli_helpers.cmake)
 file(MAKE_DIRECTORY ${WORK})
-function(expect_fail expected_text)
-  execute_process(COMMAND ${FELIS} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(rc EQUAL 0)
-    message(FATAL_ERROR "felis ${ARGN}: exit 0, expected failure")
-  endif()
-  string(FIND "${out}${err}" "${expected_text}" pos)
-  if(pos EQUAL -1)
-    message(FATAL_ERROR "felis ${ARGN}: message lacks '${expected_text}':\n${out}${err}")
-  endif()
-endfunction()
 
 execute_process(COMMAND ${FELIS} drop --json RESULT_VARIABLE rc OUTPUT_VARIABLE out)
 if(NOT rc EQUAL 0)

@@ -1,14 +1,9 @@
 # SPDX-License-Identifier: MIT
 # felis train: reproduces the committed short run bit for bit, and an interrupted run resumed
 # gives the same table as an uninterrupted one.
+include(${CMAKE_CURRENT_LIST_DIR}/cli_helpers.cmake)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${ARGN}: exit ${rc}\n${out}${err}")
-  endif()
-endfunction()
 run(${FELIS} train --mode paper --episodes 16 --seed 7 --threads 2 --out ${WORK}/a)
 execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/a/policy.qtab ${GOLDEN}
                 RESULT_VARIABLE same)

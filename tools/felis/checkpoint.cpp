@@ -2,6 +2,7 @@
 #include "checkpoint.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -14,6 +15,16 @@
 #include "felis/fw/qtable.hpp"
 
 namespace felis::tools {
+
+void EnsureDirectory(const std::string& dir) {
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) == 0) {
+    if (!S_ISDIR(st.st_mode)) throw std::runtime_error(dir + ": exists and is not a directory");
+  } else if (::mkdir(dir.c_str(), 0755) != 0) {
+    throw std::runtime_error(dir + ": cannot create directory");
+  }
+  if (::access(dir.c_str(), W_OK) != 0) throw std::runtime_error(dir + ": not writable");
+}
 
 void WriteFileAtomic(const std::string& path, const std::string& bytes) {
   const std::string tmp = path + ".tmp";

@@ -19,6 +19,8 @@ struct CheckpointMeta {
   int episodes_done = 0;
 };
 
+// Creates DIR if missing; throws if it is not a writable directory.
+void EnsureDirectory(const std::string& dir);
 void WriteFileAtomic(const std::string& path, const std::string& bytes);
 void SaveCheckpoint(const std::string& dir, const CheckpointMeta& meta,
                     const felis::sim::QFunction& q,

@@ -1,12 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include <sys/stat.h>
-#include <unistd.h>
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
-#include <thread>
 
 #include "checkpoint.hpp"
 #include "commands.hpp"
@@ -14,14 +9,10 @@
 #include "felis/sim/variation.hpp"
 #include "parse_int.hpp"
 #include "progress.hpp"
+#include "run_control.hpp"
 
 namespace felis::tools {
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void OnSignal(int) {
-  g_stop = true;
-}
 
 struct TrainOptions {
   std::string mode = "paper";
@@ -36,16 +27,6 @@ struct TrainOptions {
   std::string reward = "landing";
   sim::SarsaConfig cfg;
 };
-
-void EnsureDirectory(const std::string& dir) {
-  struct stat st {};
-  if (::stat(dir.c_str(), &st) == 0) {
-    if (!S_ISDIR(st.st_mode)) throw std::runtime_error(dir + ": exists and is not a directory");
-  } else if (::mkdir(dir.c_str(), 0755) != 0) {
-    throw std::runtime_error(dir + ": cannot create directory");
-  }
-  if (::access(dir.c_str(), W_OK) != 0) throw std::runtime_error(dir + ": not writable");
-}
 
 int ParsePriorAction(const std::string& text, int num_actions) {
   if (text == "centre") return num_actions / 2;
@@ -155,7 +136,8 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
     if (extended) sampler = [](uint64_t seed) { return sim::RandomOrientation(seed); };
     auto make_params_sampler = [extended](bool with_noise) -> sim::ParamsSampler {
       return [extended, with_noise](const sim::RobotParams& p, uint64_t seed) {
-        sim::RobotParams r = extended ? sim::RandomizeParams(p, 10.0, seed) : p;
+        sim::RobotParams r =
+            extended ? sim::RandomizeParams(p, sim::kExtendedRandomizePct, seed) : p;
         return with_noise ? r : sim::WithoutSensorNoise(r);
       };
     };
@@ -178,11 +160,8 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
                    meta.cfg.episodes);
     }
     EnsureDirectory(dir);
-    const int threads = o->threads > 0
-                            ? o->threads
-                            : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    std::signal(SIGINT, OnSignal);
-    std::signal(SIGTERM, OnSignal);
+    const int threads = ThreadsOrAllCores(o->threads);
+    InstallStopSignals();
     const CheckpointMeta meta{o->mode, trainer.config(), run_noise, 0};
     auto save = [&]() {
       CheckpointMeta m = meta;
@@ -191,7 +170,7 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
     };
     Progress progress("train", trainer.config().episodes, trainer.episodes_done());
     auto last_save = std::chrono::steady_clock::now();
-    while (!trainer.finished() && !g_stop) {
+    while (!trainer.finished() && !StopRequested()) {
       trainer.RunRound(threads);
       const auto& h = trainer.history();
       double recent = 0;
@@ -209,7 +188,7 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
     }
     save();
     progress.Finish();
-    if (g_stop) {
+    if (StopRequested()) {
       std::fprintf(stderr,
                    "interrupted at episode %d: checkpoint saved; continue with "
                    "felis train --mode %s --resume %s\n",

@@ -17,6 +17,7 @@ struct CommonOptions {
 Runner AddDropCommand(CLI::App& app, const CommonOptions& common);
 Runner AddParamsCommand(CLI::App& app, const CommonOptions& common);
 Runner AddTrainCommand(CLI::App& app, const CommonOptions& common);
+Runner AddImproveCommand(CLI::App& app, const CommonOptions& common);
 Runner AddEvalCommand(CLI::App& app, const CommonOptions& common);
 Runner AddDemoCommand(CLI::App& app, const CommonOptions& common);
 Runner AddPlanCommand(CLI::App& app, const CommonOptions& common);

@@ -23,10 +23,14 @@ int main(int argc, char** argv) {
   add(drop, felis::tools::AddDropCommand(*drop, common));
   CLI::App* train = app.add_subcommand("train", "learn a policy with Sarsa in the plant");
   add(train, felis::tools::AddTrainCommand(*train, common));
+  CLI::App* improve = app.add_subcommand(
+      "improve", "improve a learnt table by rollouts: each action tried at each decision");
+  add(improve, felis::tools::AddImproveCommand(*improve, common));
   CLI::App* eval = app.add_subcommand("eval", "fly a policy from many initial conditions");
   add(eval, felis::tools::AddEvalCommand(*eval, common));
-  CLI::App* plan = app.add_subcommand("plan", "search open-loop actions for the best landing: "
-                                       "the physical bound of a drop");
+  CLI::App* plan = app.add_subcommand("plan",
+                                      "search open-loop actions for the best landing: "
+                                      "the physical bound of a drop");
   add(plan, felis::tools::AddPlanCommand(*plan, common));
   CLI::App* demo = app.add_subcommand("demo", "fly, evaluate and write the report page");
   add(demo, felis::tools::AddDemoCommand(*demo, common));

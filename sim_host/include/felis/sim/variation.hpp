@@ -15,6 +15,9 @@ namespace felis::sim {
 // by this body with zero angular momentum).
 PostureDeg RandomOrientation(uint64_t seed, double max_pitch_deg = 15.0);
 
+// The robot randomization of extended-mode training and rollouts (felis train, felis improve), %.
+inline constexpr double kExtendedRandomizePct = 10.0;
+
 // Scales the masses, servo torque, speed and lag by independent factors in 1 +- pct/100.
 RobotParams RandomizeParams(RobotParams p, double pct, uint64_t seed);
 

@@ -1,0 +1,157 @@
+// SPDX-License-Identifier: MIT
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include "checkpoint.hpp"
+#include "commands.hpp"
+#include "felis/sim/rollout.hpp"
+#include "felis/sim/variation.hpp"
+#include "improve_checkpoint.hpp"
+#include "progress.hpp"
+#include "run_control.hpp"
+
+namespace felis::tools {
+namespace {
+
+struct ImproveOptions {
+  std::string policy = "extended";
+  std::string noise = "on";
+  bool no_mirror = false;
+  int threads = 0;
+  std::string out_dir = "out/improve";
+  std::string resume_dir;
+  double checkpoint_s = 10.0;
+  sim::RolloutConfig cfg;
+};
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
+  auto o = std::make_shared<ImproveOptions>();
+  app.add_option("--policy", o->policy, "table to improve: paper, extended or a file")
+      ->capture_default_str();
+  app.add_option("--drops", o->cfg.drops,
+                 "training drops per iteration (any roll, |pitch| <= 15 deg, 10 % robot "
+                 "randomization); each is flown once per decision and action: ~250 flights")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--iterations", o->cfg.iterations,
+                 "improvement steps, each on fresh drops flown by the improved table")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--seed", o->cfg.seed, "seed of the drops")->capture_default_str();
+  app.add_option("--min-samples", o->cfg.min_samples,
+                 "samples a state needs (mirror images count) before its action may change")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--margin", o->cfg.margin_deg,
+                 "mean landing-cost gain over the table's action, deg, needed to change a state")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_flag("--no-mirror", o->no_mirror,
+               "do not count each sample for its left-right mirror image too");
+  app.add_option("--noise", o->noise, "IMU noise and bias in the drops")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--threads", o->threads,
+                 "worker threads (default: all cores); the result does not depend on it")
+      ->check(CLI::Range(0, 256));
+  app.add_option("--out", o->out_dir, "output directory: policy.qtab, improve.csv, checkpoint")
+      ->capture_default_str();
+  app.add_option("--resume", o->resume_dir, "continue the interrupted run in this directory");
+  app.add_option("--checkpoint-every", o->checkpoint_s, "seconds between checkpoints")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 3600.0));
+  return [&common, o]() {
+    const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
+    ImproveCheckpoint meta{o->cfg, o->noise == "on", o->policy};
+    meta.cfg.mirror = !o->no_mirror;
+    std::string dir = o->out_dir;
+    std::vector<uint8_t> start;
+    if (!o->resume_dir.empty()) {
+      dir = o->resume_dir;
+      meta = LoadImproveMeta(dir);
+    } else {
+      start = sim::LoadPolicy(o->policy, params).bytes;  // a bad table fails before any work
+    }
+    const bool noise = meta.sensor_noise;
+    auto sampler = [](uint64_t seed) { return sim::RandomOrientation(seed); };
+    auto robot = [noise](const sim::RobotParams& p, uint64_t seed) {
+      const sim::RobotParams r = sim::RandomizeParams(p, sim::kExtendedRandomizePct, seed);
+      return noise ? r : sim::WithoutSensorNoise(r);
+    };
+    if (start.empty()) {  // resuming: the checkpoint's base table (its CRC is checked below)
+      start = sim::LoadPolicy(dir + "/base.qtab", params).bytes;
+    }
+    sim::RolloutImprover improver(params, meta.cfg, std::move(start), sampler, robot);
+    if (!o->resume_dir.empty()) {
+      LoadImproveProgress(dir, &improver);
+      std::fprintf(stderr, "resuming %s at iteration %d, drop %d of %d\n", dir.c_str(),
+                   improver.iteration() + 1, improver.drops_done(), meta.cfg.drops);
+    }
+    EnsureDirectory(dir);
+    const int threads = ThreadsOrAllCores(o->threads);
+    InstallStopSignals();
+    const long total = static_cast<long>(meta.cfg.iterations) * meta.cfg.drops;
+    Progress progress("improve", total, improver.total_drops_done());
+    auto last_save = std::chrono::steady_clock::now();
+    while (!improver.finished() && !StopRequested()) {
+      improver.RunRound(threads, threads);  // one drop per thread: a checkpoint every round
+      // The drops of the iteration under way, or of the one just finished.
+      const bool fresh = improver.drops().empty();
+      const auto& recent = fresh ? improver.history() : improver.drops();
+      const size_t from =
+          fresh ? recent.size() - std::min<size_t>(recent.size(), meta.cfg.drops) : 0;
+      std::vector<double> tilts;
+      for (size_t i = from; i < recent.size(); ++i) tilts.push_back(recent[i].landing.tilt_deg);
+      progress.Update(improver.total_drops_done(),
+                      "iteration " + std::to_string(improver.iteration() + (fresh ? 0 : 1)) +
+                          ", median tilt " + std::to_string(static_cast<int>(Median(tilts) + 0.5)) +
+                          " deg");
+      if (std::chrono::steady_clock::now() - last_save >
+          std::chrono::duration<double>(o->checkpoint_s)) {
+        SaveImproveCheckpoint(dir, meta, improver);
+        last_save = std::chrono::steady_clock::now();
+      }
+    }
+    SaveImproveCheckpoint(dir, meta, improver);
+    progress.Finish();
+    if (StopRequested()) {
+      std::fprintf(stderr,
+                   "interrupted at iteration %d, drop %d: checkpoint saved; continue with "
+                   "felis improve --resume %s\n",
+                   improver.iteration() + 1, improver.drops_done(), dir.c_str());
+      return 130;
+    }
+    const std::vector<uint8_t>& table = improver.table();
+    WriteFileAtomic(dir + "/policy.qtab", std::string(table.begin(), table.end()));
+    const auto& h = improver.history();
+    for (int i = 0; i < meta.cfg.iterations; ++i) {
+      std::vector<double> tilts;
+      int feet = 0;
+      for (int k = 0; k < meta.cfg.drops; ++k) {
+        const auto& d = h[static_cast<size_t>(i) * meta.cfg.drops + k];
+        tilts.push_back(d.landing.tilt_deg);
+        feet += d.landing.on_feet ? 1 : 0;
+      }
+      const sim::ImproveStats& s = improver.stats()[i];
+      std::printf(
+          "iteration %d: %d drops, %d on feet, median tilt %.2f deg; %d states sampled, %d "
+          "changed\n",
+          i + 1, meta.cfg.drops, feet, Median(tilts), s.states_sampled, s.states_changed);
+    }
+    std::printf("improved -> %s/policy.qtab (%zu bytes), %s/improve.csv\n", dir.c_str(),
+                table.size(), dir.c_str());
+    return 0;
+  };
+}
+
+}  // namespace felis::tools
