@@ -102,12 +102,13 @@ endif()
 # --bound-seed: another policy's actions seed the search, so the bound is at least as good as
 # that policy. From (90, 0) the paper policy falls on its side and a beam of 1 without refinement
 # finds about 19 deg; the extended policy lands at about 6 deg, and its actions replayed open
-# loop in the same robot land within a degree or two of that.
+# loop in the same robot land within a degree or two of that. The option repeats: extended is
+# the second --bound-seed here, so the bound drops only if the second one counts.
 file(WRITE ${WORK}/side.txt "90,0\n")
 foreach(variant plain seeded)
   set(extra "")
   if(variant STREQUAL "seeded")
-    set(extra --bound-seed extended)
+    set(extra --bound-seed paper --bound-seed extended)
   endif()
   execute_process(COMMAND ${FELIS} eval --policy paper --initial ${WORK}/side.txt --bound --refine 0
                           --json ${extra} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -129,7 +130,8 @@ execute_process(COMMAND ${FELIS} eval --bound-seed paper --initial random:2 RESU
 if(rc EQUAL 0 OR NOT err MATCHES "--bound-seed needs --bound")
   message(FATAL_ERROR "--bound-seed without --bound: ${rc} ${err}")
 endif()
-execute_process(COMMAND ${FELIS} eval --bound --bound-seed ${WORK}/corrupt.qtab --initial ${WORK}/side.txt
+execute_process(COMMAND ${FELIS} eval --bound --bound-seed paper --bound-seed ${WORK}/corrupt.qtab
+                        --initial ${WORK}/side.txt
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(rc EQUAL 0 OR NOT err MATCHES "corrupt.qtab")
   message(FATAL_ERROR "--bound-seed with a corrupt table: ${rc} ${err}")

@@ -75,7 +75,8 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
                  "with --bound: also fly this policy (paper, extended or a file; repeatable) on "
                  "each case and start the search from its actions as well, so the bound is at "
                  "least as good as every policy compared")
-      ->expected(1);
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);  // repeatable, one value each
   app.add_option("--beam", o->plan.beam, "with --bound: beam width of the search")
       ->capture_default_str()
       ->check(CLI::Range(1, 200));
