@@ -11,7 +11,6 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
-#include <thread>
 
 #include "commands.hpp"
 #include "demo_data.hpp"
@@ -19,6 +18,7 @@
 #include "felis/sim/policy_file.hpp"
 #include "felis/sim/variation.hpp"
 #include "progress.hpp"
+#include "run_control.hpp"
 
 #ifndef FELIS_REPORT_DIR
 #error "FELIS_REPORT_DIR (tools/report, with its npm packages) must be defined by the build"
@@ -174,9 +174,7 @@ int RunDemo(const CommonOptions& common, const DemoOptions& o) {
   const sim::RobotParams params = o.noise == "on" ? loaded : sim::WithoutSensorNoise(loaded);
   const ReportSources src = LoadReportSources();  // fail before the long steps
   const sim::Policy flown = sim::LoadPolicy(o.policy, params);
-  const int threads = o.threads > 0
-                          ? o.threads
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = ThreadsOrAllCores(o.threads);
   const sim::DropSetup setup{o.psi0_deg, o.theta0_deg, o.seed};
 
   json data;

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "commands.hpp"
 #include "felis/sim/evaluation.hpp"
@@ -12,6 +11,7 @@
 #include "felis/sim/variation.hpp"
 #include "initial_conditions.hpp"
 #include "progress.hpp"
+#include "run_control.hpp"
 
 namespace felis::tools {
 namespace {
@@ -95,9 +95,7 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
       seed_policies.push_back(sim::LoadPolicy(name, params));
     }
     const std::vector<sim::PostureDeg> cases = InitialConditions(o->initial, o->seed);
-    const int threads = o->threads > 0
-                            ? o->threads
-                            : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    const int threads = ThreadsOrAllCores(o->threads);
     // Every policy flies the same cases in the same robots (same case seeds).
     auto fly = [&](const sim::Policy& p, const std::string& label) {
       Progress progress(label, static_cast<long>(cases.size()));

@@ -2,11 +2,11 @@
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "commands.hpp"
 #include "felis/sim/planner.hpp"
 #include "progress.hpp"
+#include "run_control.hpp"
 
 namespace felis::tools {
 
@@ -36,8 +36,7 @@ Runner AddPlanCommand(CLI::App& app, const CommonOptions& common) {
   return [&common, o]() {
     const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
     sim::PlanConfig cfg = o->cfg;
-    if (cfg.threads <= 0)
-      cfg.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    cfg.threads = ThreadsOrAllCores(cfg.threads);
     std::unique_ptr<Progress> progress;  // created once the search knows its size
     const sim::PlanResult r =
         sim::PlanDrop(params, {o->psi0_deg, o->theta0_deg, 1}, cfg, [&](long done, long total) {
