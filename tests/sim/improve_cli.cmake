@@ -2,7 +2,7 @@
 # felis improve: bad input fails with a clear message and writes nothing; the result does not
 # depend on the thread count; an interrupted run (here in the middle of an iteration, so the
 # checkpoint carries rollout samples) resumed gives the same table and drops as an uninterrupted
-# one.
+# one; a finished run extends to more iterations.
 include(${CMAKE_CURRENT_LIST_DIR}/cli_helpers.cmake)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
@@ -42,14 +42,26 @@ file(COPY_FILE ${POLICIES}/paper.qtab ${WORK}/c/base.qtab)
 expect_fail("base.qtab does not match the checkpoint" improve --resume ${WORK}/c)
 file(WRITE ${WORK}/c/improve.json "{\"format\": \"felis-improve-1\"")
 expect_fail("improve.json: not a felis improve checkpoint" improve --resume ${WORK}/c)
+# Run `dir` must have written the same table and drops as the uninterrupted run `a`.
+function(expect_same_as_a dir what)
+  foreach(f policy.qtab improve.csv)
+    execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/a/${f} ${WORK}/${dir}/${f}
+                    RESULT_VARIABLE same)
+    if(NOT same EQUAL 0)
+      message(FATAL_ERROR "${what} differs from the uninterrupted run in ${f}")
+    endif()
+  endforeach()
+endfunction()
 run(${FELIS} improve --resume ${WORK}/b --threads 2)
-foreach(f policy.qtab improve.csv)
-  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/a/${f} ${WORK}/b/${f}
-                  RESULT_VARIABLE same)
-  if(NOT same EQUAL 0)
-    message(FATAL_ERROR "resumed improve (1 thread, then 2) differs from the uninterrupted run in ${f}")
-  endif()
-endforeach()
+expect_same_as_a(b "resumed improve (1 thread, then 2)")
+# A finished run extends with --resume --iterations: one iteration, then a second, is the
+# two-iteration run. A checkpoint past the total asked for is refused and left as it was.
+run(${FELIS} improve --policy extended --drops 2 --iterations 1 --seed 3 --out ${WORK}/d)
+run(${FELIS} improve --resume ${WORK}/d --iterations 2)
+expect_same_as_a(d "a finished 1-iteration run extended to 2")
+expect_fail("finished 2 iterations, more than --iterations 1"
+            improve --resume ${WORK}/d --iterations 1)
+expect_same_as_a(d "a refused resume")
 file(STRINGS ${WORK}/a/improve.csv rows)
 list(LENGTH rows n)
 if(NOT n EQUAL 5)

@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 
 #include "checkpoint.hpp"
 #include "commands.hpp"
@@ -43,9 +45,11 @@ Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
                  "randomization); each is flown once per decision and action: ~250 flights")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
-  app.add_option("--iterations", o->cfg.iterations,
-                 "improvement steps, each on fresh drops flown by the improved table")
-      ->capture_default_str()
+  CLI::Option* iterations =
+      app.add_option("--iterations", o->cfg.iterations,
+                     "improvement steps, each on fresh drops flown by the improved table; with "
+                     "--resume, a new total that extends a run (finished or not)")
+          ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   app.add_option("--seed", o->cfg.seed, "seed of the drops")->capture_default_str();
   app.add_option("--min-samples", o->cfg.min_samples,
@@ -70,7 +74,7 @@ Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
   app.add_option("--checkpoint-every", o->checkpoint_s, "seconds between checkpoints")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 3600.0));
-  return [&common, o]() {
+  return [&common, o, iterations]() {
     const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
     ImproveCheckpoint meta{o->cfg, o->noise == "on", o->policy};
     meta.cfg.mirror = !o->no_mirror;
@@ -79,6 +83,10 @@ Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
     if (!o->resume_dir.empty()) {
       dir = o->resume_dir;
       meta = LoadImproveMeta(dir);
+      // The run's other settings are the checkpoint's; only its length may be raised. The
+      // drops of iteration k do not depend on the total, so the result equals a run started
+      // with the new total.
+      if (iterations->count() > 0) meta.cfg.iterations = o->cfg.iterations;
     } else {
       start = sim::LoadPolicy(o->policy, params).bytes;  // a bad table fails before any work
     }
@@ -94,6 +102,12 @@ Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
     sim::RolloutImprover improver(params, meta.cfg, std::move(start), sampler, robot);
     if (!o->resume_dir.empty()) {
       LoadImproveProgress(dir, &improver);
+      if (improver.iteration() > meta.cfg.iterations) {
+        throw std::runtime_error(dir + ": the checkpoint has finished " +
+                                 std::to_string(improver.iteration()) +
+                                 " iterations, more than --iterations " +
+                                 std::to_string(meta.cfg.iterations));
+      }
       std::fprintf(stderr, "resuming %s at iteration %d, drop %d of %d\n", dir.c_str(),
                    improver.iteration() + 1, improver.drops_done(), meta.cfg.drops);
     }
