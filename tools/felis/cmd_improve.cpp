@@ -50,7 +50,7 @@ Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
                      "improvement steps, each on fresh drops flown by the improved table; with "
                      "--resume, a new total that extends a run (finished or not)")
           ->capture_default_str()
-      ->check(CLI::Range(1, 1000));
+          ->check(CLI::Range(1, 1000));
   app.add_option("--seed", o->cfg.seed, "seed of the drops")->capture_default_str();
   app.add_option("--min-samples", o->cfg.min_samples,
                  "samples a state needs (mirror images count) before its action may change")
@@ -103,10 +103,9 @@ Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
     if (!o->resume_dir.empty()) {
       LoadImproveProgress(dir, &improver);
       if (improver.iteration() > meta.cfg.iterations) {
-        throw std::runtime_error(dir + ": the checkpoint has finished " +
-                                 std::to_string(improver.iteration()) +
-                                 " iterations, more than --iterations " +
-                                 std::to_string(meta.cfg.iterations));
+        throw std::runtime_error(
+            dir + ": the checkpoint has finished " + std::to_string(improver.iteration()) +
+            " iterations, more than --iterations " + std::to_string(meta.cfg.iterations));
       }
       std::fprintf(stderr, "resuming %s at iteration %d, drop %d of %d\n", dir.c_str(),
                    improver.iteration() + 1, improver.drops_done(), meta.cfg.drops);
