@@ -50,10 +50,16 @@ set_tests_properties(felis_train_reproduces_extended_start PROPERTIES LABELS "si
                      TIMEOUT 120)
 
 # The committed extended policy is felis improve's run from the Sarsa table: too long for CI,
-# its first drops, line for line.
+# the first drops of each of its two iterations, line for line.
 add_test(NAME felis_improve_reproduces_extended_start COMMAND ${CMAKE_COMMAND}
          -DFELIS=$<TARGET_FILE:felis> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/improve_extended
          -DPOLICIES=${CMAKE_SOURCE_DIR}/config/policies
          -P ${CMAKE_CURRENT_SOURCE_DIR}/improve_repro.cmake)
 set_tests_properties(felis_improve_reproduces_extended_start PROPERTIES LABELS "sim;cli;train"
                      TIMEOUT 300)
+add_test(NAME felis_improve_reproduces_extended_iteration2 COMMAND ${CMAKE_COMMAND}
+         -DFELIS=$<TARGET_FILE:felis> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/improve_extended2
+         -DPOLICIES=${CMAKE_SOURCE_DIR}/config/policies
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/improve_repro_iteration2.cmake)
+set_tests_properties(felis_improve_reproduces_extended_iteration2 PROPERTIES
+                     LABELS "sim;cli;train" TIMEOUT 300)
