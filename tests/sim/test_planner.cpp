@@ -52,8 +52,8 @@ TEST(Planner, ASeedBetterThanTheBeamIsTheResult) {
 
 // Each start descends to its own local optimum, so the refinement runs from the beam's best and
 // from every seed. The case: random:50 case 47 of `felis eval --randomize 10` (seed 1), its
-// robot, and the actions the extended and paper tables flew there (12 and 71 deg as flown).
-// The extended table's actions are the best start (9.7 deg, better than the beam's), but
+// robot, and the actions an earlier extended table and the paper table flew there (12 and 71 deg
+// as flown). The extended actions are the best start (9.7 deg, better than the beam's), but
 // refined they stop at 9.4 deg, where the beam's own best refines to 6.6 deg.
 TEST(Planner, RefinementRunsFromEverySeed) {
   const uint64_t case_seed = CaseSeed(1, 47);

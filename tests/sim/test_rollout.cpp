@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "felis/sim/closed_loop.hpp"
 #include "felis/sim/symmetry.hpp"
 #include "felis/sim/variation.hpp"
@@ -91,9 +93,11 @@ TEST(Rollout, ImproveMovesOnlyTheArgmaxTheSamplesJustify) {
 // are the table's, after there are none).
 TEST(Rollout, ImprovedTableLandsAsTheRolloutPredicted) {
   const RobotParams nominal = Robot();
-  const Policy table = LoadPolicy("extended", nominal);
-  // Drop 6 of felis improve --seed 1: from (psi, theta) = (-155.7, 5.5) deg the table lands at
-  // 18.6 deg; its last decision's state occurs once, and another action there lands better.
+  // The Sarsa table, the one improvement starts from (the committed `extended` is already
+  // improved). Drop 6 of felis improve --seed 1: from (psi, theta) = (-155.7, 5.5) deg it lands
+  // at 18.6 deg; its last decision's state occurs once, and another action there lands better.
+  const Policy table =
+      LoadPolicy(std::string(FELIS_SOURCE_DIR) + "/config/policies/extended-sarsa.qtab", nominal);
   const uint64_t seed = EpisodeSeed(1, 6);
   const PostureDeg p = RandomOrientation(seed);
   const RobotParams robot = RandomizeParams(nominal, kExtendedRandomizePct, seed);
