@@ -57,9 +57,17 @@ add_test(NAME felis_improve_reproduces_extended_start COMMAND ${CMAKE_COMMAND}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/improve_repro.cmake)
 set_tests_properties(felis_improve_reproduces_extended_start PROPERTIES LABELS "sim;cli;train"
                      TIMEOUT 300)
-add_test(NAME felis_improve_reproduces_extended_iteration2 COMMAND ${CMAKE_COMMAND}
-         -DFELIS=$<TARGET_FILE:felis> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/improve_extended2
-         -DPOLICIES=${CMAKE_SOURCE_DIR}/config/policies
-         -P ${CMAKE_CURRENT_SOURCE_DIR}/improve_repro_iteration2.cmake)
-set_tests_properties(felis_improve_reproduces_extended_iteration2 PROPERTIES
-                     LABELS "sim;cli;train" TIMEOUT 300)
+# Iterations 2 and 3 of the committed improve run, each from the committed table before it;
+# STATS: the [sampled, changed] states of the iterations before (the run's printed figures).
+foreach(k 2 3)
+  set(stats "[276,56]")
+  if(k EQUAL 3)
+    set(stats "[276,56],[250,24]")
+  endif()
+  add_test(NAME felis_improve_reproduces_extended_iteration${k} COMMAND ${CMAKE_COMMAND}
+           -DFELIS=$<TARGET_FILE:felis> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/improve_extended${k}
+           -DPOLICIES=${CMAKE_SOURCE_DIR}/config/policies -DITERATION=${k} -DSTATS=${stats}
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/improve_repro_iteration.cmake)
+  set_tests_properties(felis_improve_reproduces_extended_iteration${k} PROPERTIES
+                       LABELS "sim;cli;train" TIMEOUT 300)
+endforeach()

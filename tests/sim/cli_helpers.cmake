@@ -21,6 +21,17 @@ function(run)
   endif()
 endfunction()
 
+# felis ARGN, sent SIGINT after `seconds`, must exit 130 as an interrupted run does (having
+# saved its checkpoint); err_out receives its stderr (progress lines and the resume hint).
+function(run_interrupted seconds err_out)
+  execute_process(COMMAND timeout --preserve-status -s INT ${seconds} ${FELIS} ${ARGN}
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 130)
+    message(FATAL_ERROR "felis ${ARGN}, interrupted after ${seconds} s: exit ${rc}, expected 130\n${err}")
+  endif()
+  set(${err_out} "${err}" PARENT_SCOPE)
+endfunction()
+
 # Every line of the CSV `got` (header included, at least min_lines) must equal the same line of
 # the committed CSV `want`: an interrupted rerun of a committed run reproduces its start. Row i
 # is named `unit` i - 1 in the message; n_out receives the data rows compared.

@@ -25,12 +25,7 @@ set(args improve --policy extended --drops 2 --iterations 2 --seed 3)
 run(${FELIS} ${args} --threads 2 --out ${WORK}/a)
 # One thread flies one drop a round: the interrupt lands in iteration 1's first drop, and the
 # checkpoint holds that drop's samples; the resumed run finishes iteration 1 and runs 2.
-execute_process(COMMAND timeout --preserve-status -s INT 2 ${FELIS} ${args} --threads 1
-                        --checkpoint-every 0.1 --out ${WORK}/b
-                RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(NOT rc EQUAL 130)
-  message(FATAL_ERROR "interrupted improve should exit 130, got ${rc}: ${err}")
-endif()
+run_interrupted(2 err ${args} --threads 1 --checkpoint-every 0.1 --out ${WORK}/b)
 string(FIND "${err}" "iteration 1, drop 1: checkpoint saved" mid)
 string(FIND "${err}" "felis improve --resume" hint)
 if(mid EQUAL -1 OR hint EQUAL -1)

@@ -11,12 +11,8 @@ if(NOT same EQUAL 0)
   message(FATAL_ERROR "training with seed 7 no longer reproduces ${GOLDEN}")
 endif()
 # Interrupt with SIGINT after the first checkpoint, then resume.
-execute_process(COMMAND timeout --preserve-status -s INT 1.0 ${FELIS} train --mode paper --episodes 60 --seed 9
-                --threads 2 --checkpoint-every 0.2 --out ${WORK}/b RESULT_VARIABLE rc
-                ERROR_VARIABLE err)
-if(NOT rc EQUAL 130)
-  message(FATAL_ERROR "interrupted training should exit 130, got ${rc}: ${err}")
-endif()
+run_interrupted(1.0 err train --mode paper --episodes 60 --seed 9 --threads 2 --checkpoint-every 0.2
+                --out ${WORK}/b)
 string(FIND "${err}" "--resume" hint)
 if(hint EQUAL -1)
   message(FATAL_ERROR "interrupted training does not say how to resume: ${err}")
@@ -34,12 +30,7 @@ endforeach()
 # --mirror and --reward (and the rest of the recipe), and the mirror changes what is learnt.
 set(ext --mode extended --episodes 200 --seed 3 --alpha 0.2 --lambda 0.8 --expected
     --epsilon-start 0.1 --q-init 1.4 --reward excess-tilt)
-execute_process(COMMAND timeout --preserve-status -s INT 1.0 ${FELIS} train ${ext} --mirror
-                --threads 2 --checkpoint-every 0.2 --out ${WORK}/m1 RESULT_VARIABLE rc
-                ERROR_VARIABLE err)
-if(NOT rc EQUAL 130)
-  message(FATAL_ERROR "interrupted extended training should exit 130, got ${rc}: ${err}")
-endif()
+run_interrupted(1.0 err train ${ext} --mirror --threads 2 --checkpoint-every 0.2 --out ${WORK}/m1)
 run(${FELIS} train --mode extended --resume ${WORK}/m1 --threads 1)
 run(${FELIS} train ${ext} --mirror --threads 2 --out ${WORK}/m2)
 run(${FELIS} train ${ext} --threads 2 --out ${WORK}/m3)
@@ -54,32 +45,16 @@ if(same EQUAL 0)
   message(FATAL_ERROR "--mirror made no difference to the learnt table")
 endif()
 # Bad input: clear errors.
-execute_process(COMMAND ${FELIS} train --resume ${WORK}/nothing RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(rc EQUAL 0 OR NOT err MATCHES "no checkpoint")
-  message(FATAL_ERROR "resume from an empty dir: ${rc} ${err}")
-endif()
+expect_fail("no checkpoint" train --resume ${WORK}/nothing)
 file(WRITE ${WORK}/file "x")
-execute_process(COMMAND ${FELIS} train --episodes 4 --out ${WORK}/file RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(rc EQUAL 0 OR NOT err MATCHES "not a directory")
-  message(FATAL_ERROR "--out onto a file: ${rc} ${err}")
-endif()
+expect_fail("not a directory" train --episodes 4 --out ${WORK}/file)
 file(WRITE ${WORK}/c/checkpoint.json "{ broken")
-execute_process(COMMAND ${FELIS} train --resume ${WORK}/c RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(rc EQUAL 0 OR NOT err MATCHES "not a felis checkpoint")
-  message(FATAL_ERROR "corrupt checkpoint: ${rc} ${err}")
-endif()
+expect_fail("not a felis checkpoint" train --resume ${WORK}/c)
 file(WRITE ${WORK}/corrupt.qtab "FQTB garbage")
-execute_process(COMMAND ${FELIS} drop --policy ${WORK}/corrupt.qtab RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(rc EQUAL 0 OR NOT err MATCHES "refused policy table")
-  message(FATAL_ERROR "corrupt policy: ${rc} ${err}")
-endif()
+expect_fail("refused policy table" drop --policy ${WORK}/corrupt.qtab)
 run(${FELIS} drop --policy paper --json)
 run(${FELIS} eval --policy paper --initial random:4 --json)
-execute_process(COMMAND ${FELIS} train --prior-action 25 --episodes 1 --out ${WORK}/p RESULT_VARIABLE rc
-                ERROR_VARIABLE err)
-if(rc EQUAL 0 OR NOT err MATCHES "--prior-action: 25")
-  message(FATAL_ERROR "--prior-action out of range: ${rc} ${err}")
-endif()
+expect_fail("--prior-action: 25" train --prior-action 25 --episodes 1 --out ${WORK}/p)
 # eval --bound: each case gets its physical bound; from upside down the search finds a landing
 # within a few degrees (DESIGN.md section 6 measured 0.3 deg in an independent MuJoCo model).
 file(WRITE ${WORK}/upside_down.txt "# psi_deg,theta_deg\n180,0\n")
@@ -125,14 +100,6 @@ execute_process(COMMAND python3 -c "import sys; p,s,e=map(float,sys.argv[1:]); s
 if(NOT ok EQUAL 0)
   message(FATAL_ERROR "bound ${bound_plain} deg, seeded with extended ${bound_seeded} deg, extended flies ${ext_tilt} deg")
 endif()
-execute_process(COMMAND ${FELIS} eval --bound-seed paper --initial random:2 RESULT_VARIABLE rc
-                ERROR_VARIABLE err)
-if(rc EQUAL 0 OR NOT err MATCHES "--bound-seed needs --bound")
-  message(FATAL_ERROR "--bound-seed without --bound: ${rc} ${err}")
-endif()
-execute_process(COMMAND ${FELIS} eval --bound --bound-seed paper --bound-seed ${WORK}/corrupt.qtab
-                        --initial ${WORK}/side.txt
-                RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(rc EQUAL 0 OR NOT err MATCHES "corrupt.qtab")
-  message(FATAL_ERROR "--bound-seed with a corrupt table: ${rc} ${err}")
-endif()
+expect_fail("--bound-seed needs --bound" eval --bound-seed paper --initial random:2)
+expect_fail("corrupt.qtab" eval --bound --bound-seed paper --bound-seed ${WORK}/corrupt.qtab
+            --initial ${WORK}/side.txt)

@@ -6,12 +6,8 @@
 # same starts, robots, explorations and landings, bit for bit.
 include(${CMAKE_CURRENT_LIST_DIR}/cli_helpers.cmake)
 file(REMOVE_RECURSE ${WORK})
-execute_process(COMMAND timeout --preserve-status -s INT 6 ${FELIS} train --mode extended --mirror
-                        --episodes 20000 --seed 1 --alpha 0.1 --gamma 1.0 --lambda 0.8 --expected
-                        --epsilon-start 0.1 --epsilon-end 0 --q-init 1.4 --threads 2 --out ${WORK}
-                RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(NOT rc EQUAL 130)
-  message(FATAL_ERROR "interrupted extended training should exit 130, got ${rc}: ${err}")
-endif()
+run_interrupted(6 err train --mode extended --mirror --episodes 20000 --seed 1 --alpha 0.1 --gamma 1.0
+                --lambda 0.8 --expected --epsilon-start 0.1 --epsilon-end 0 --q-init 1.4 --threads 2
+                --out ${WORK})
 expect_csv_head(${WORK}/learning.csv ${POLICIES}/extended-learning.csv 21 episode episodes)
 message(STATUS "the first ${episodes} episodes equal the committed extended run's")
