@@ -1,4 +1,10 @@
 # SPDX-License-Identifier: MIT
+# The progress line's rate estimator (header-only, tools/felis).
+add_executable(test_tools recent_rate_test.cpp)
+target_include_directories(test_tools PRIVATE ${CMAKE_SOURCE_DIR}/tools/felis)
+target_link_libraries(test_tools PRIVATE GTest::gtest_main felis_warnings)
+gtest_discover_tests(test_tools DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "tools")
+
 # The demo report (felis demo): its data equal the run's, and the page works in headless
 # Chromium. Needs node, Debian's chromium and `npm ci` in tools/report (tools/setup-debian.sh).
 find_program(FELIS_NODE node REQUIRED)

@@ -39,15 +39,18 @@ std::string DurationText(double s) {
 Progress::Progress(std::string what, long total, long done)
     : what_(std::move(what)),
       total_(total),
-      start_done_(done),
+      last_done_(done),
       tty_(::isatty(STDERR_FILENO) != 0),
-      start_(std::chrono::steady_clock::now()),
-      last_line_(start_) {}
+      last_update_(std::chrono::steady_clock::now()),
+      last_line_(last_update_) {}
 
 void Progress::Update(long done, const std::string& detail) {
   const auto now = std::chrono::steady_clock::now();
-  const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double rate = elapsed > 0 ? static_cast<double>(done - start_done_) / elapsed : 0.0;
+  rate_.Add(std::chrono::duration<double>(now - last_update_).count(),
+            static_cast<double>(done - last_done_));
+  last_update_ = now;
+  last_done_ = done;
+  const double rate = rate_.PerSecond();
   const double left = rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0;
   const int pct = total_ > 0 ? static_cast<int>(100 * done / total_) : 100;
   const std::string sep_detail = detail.empty() ? "" : " " + detail + ",";
@@ -61,7 +64,9 @@ void Progress::Update(long done, const std::string& detail) {
   }
   const bool step = last_reported_ < 0 || (done - last_reported_) * 20 >= total_ ||
                     std::chrono::duration<double>(now - last_line_).count() > 10.0;
-  if (!step && done < total_) return;
+  if (!step && done < total_) {
+    return;
+  }
   std::fprintf(stderr, "%s: %ld/%ld (%d%%), %s,%s %s left\n", what_.c_str(), done, total_, pct,
                RateText(rate).c_str(), sep_detail.c_str(), DurationText(left).c_str());
   last_reported_ = done;
@@ -69,7 +74,9 @@ void Progress::Update(long done, const std::string& detail) {
 }
 
 void Progress::Finish() {
-  if (tty_) std::fprintf(stderr, "\n");
+  if (tty_) {
+    std::fprintf(stderr, "\n");
+  }
 }
 
 }  // namespace felis::tools
