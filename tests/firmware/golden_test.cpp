@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <iterator>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,11 @@ struct Case {
   const char* golden;
   const char* trace;
 };
+
+// gtest prints the case in test listings (and so in ctest's names): the files, not pointers.
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.golden << " from " << c.trace;
+}
 
 class GoldenTest : public ::testing::TestWithParam<Case> {};
 

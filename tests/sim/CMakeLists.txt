@@ -50,7 +50,7 @@ set_tests_properties(felis_train_reproduces_extended_start PROPERTIES LABELS "si
                      TIMEOUT 120)
 
 # The committed extended policy is felis improve's run from the Sarsa table: too long for CI,
-# the first drops of each of its two iterations, line for line.
+# the first drops of each of its three iterations, line for line.
 add_test(NAME felis_improve_reproduces_extended_start COMMAND ${CMAKE_COMMAND}
          -DFELIS=$<TARGET_FILE:felis> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/improve_extended
          -DPOLICIES=${CMAKE_SOURCE_DIR}/config/policies

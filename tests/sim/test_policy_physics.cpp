@@ -7,6 +7,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <ostream>
+#include <string>
 
 #include "felis/sim/closed_loop.hpp"
 #include "felis/sim/mujoco/replay.hpp"
@@ -20,6 +23,11 @@ struct Case {
   double psi0_deg, theta0_deg;
   bool ideal_imu;  // the paper-mode table is trained, and lands, with an ideal IMU
 };
+
+// gtest prints the case in test listings (and so in ctest's names): words, not its bytes.
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.policy << " from (" << c.psi0_deg << ", " << c.theta0_deg << ") deg";
+}
 
 class PolicyPhysics : public ::testing::TestWithParam<Case> {};
 
@@ -65,7 +73,13 @@ TEST_P(PolicyPhysics, MujocoReplayOfTheFirmwaresJointsEndsAtTheSameAttitude) {
 INSTANTIATE_TEST_SUITE_P(CommittedPolicies, PolicyPhysics,
                          ::testing::Values(Case{"paper", 180.0, 0.0, true},
                                            Case{"extended", 180.0, 0.0, false},
-                                           Case{"extended", -90.0, 0.0, false}));
+                                           Case{"extended", -90.0, 0.0, false}),
+                         // "extended_from_minus90" rather than the bytes of the struct.
+                         [](const ::testing::TestParamInfo<Case>& param_info) {
+                           const int psi0 = static_cast<int>(param_info.param.psi0_deg);
+                           return std::string(param_info.param.policy) + "_from_" +
+                                  (psi0 < 0 ? "minus" : "") + std::to_string(std::abs(psi0));
+                         });
 
 }  // namespace
 }  // namespace felis::sim
