@@ -50,24 +50,19 @@ set_tests_properties(felis_train_reproduces_extended_start PROPERTIES LABELS "si
                      TIMEOUT 120)
 
 # The committed extended policy is felis improve's run from the Sarsa table: too long for CI,
-# the first drops of each of its three iterations, line for line.
-add_test(NAME felis_improve_reproduces_extended_start COMMAND ${CMAKE_COMMAND}
-         -DFELIS=$<TARGET_FILE:felis> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/improve_extended
-         -DPOLICIES=${CMAKE_SOURCE_DIR}/config/policies
-         -P ${CMAKE_CURRENT_SOURCE_DIR}/improve_repro.cmake)
-set_tests_properties(felis_improve_reproduces_extended_start PROPERTIES LABELS "sim;cli;train"
-                     TIMEOUT 300)
-# Iterations 2 and 3 of the committed improve run, each from the committed table before it;
-# STATS: the [sampled, changed] states of the iterations before (the run's printed figures).
-foreach(k 2 3)
-  set(stats "[276,56]")
-  if(k EQUAL 3)
-    set(stats "[276,56],[250,24]")
+# the first drops of each of its three iterations, line for line. Iteration k starts from the
+# committed table of iteration k - 1; STATS are the [sampled, changed] states the iterations
+# before it printed (config/policies/README.md).
+set(improve_stats_2 "[276,56]")
+set(improve_stats_3 "${improve_stats_2},[250,24]")
+foreach(k 1 2 3)
+  set(name felis_improve_reproduces_extended_iteration${k})
+  if(k EQUAL 1)
+    set(name felis_improve_reproduces_extended_start)
   endif()
-  add_test(NAME felis_improve_reproduces_extended_iteration${k} COMMAND ${CMAKE_COMMAND}
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND}
            -DFELIS=$<TARGET_FILE:felis> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/improve_extended${k}
-           -DPOLICIES=${CMAKE_SOURCE_DIR}/config/policies -DITERATION=${k} -DSTATS=${stats}
-           -P ${CMAKE_CURRENT_SOURCE_DIR}/improve_repro_iteration.cmake)
-  set_tests_properties(felis_improve_reproduces_extended_iteration${k} PROPERTIES
-                       LABELS "sim;cli;train" TIMEOUT 300)
+           -DPOLICIES=${CMAKE_SOURCE_DIR}/config/policies -DITERATION=${k}
+           -DSTATS=${improve_stats_${k}} -P ${CMAKE_CURRENT_SOURCE_DIR}/improve_repro.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS "sim;cli;train" TIMEOUT 300)
 endforeach()
