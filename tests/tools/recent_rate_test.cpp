@@ -39,7 +39,7 @@ TEST(RecentRate, FollowsAChangeOfLoad) {
     rate.Add(16.0, 1.0);
   }
   EXPECT_NEAR(rate.PerSecond(), 1.0 / 16.0, 1e-12);
-  for (int i = 0; i < 5 * 300 / 8; ++i) {
+  for (int i = 0; i < static_cast<int>(5 * kTimeConstantS / 8); ++i) {
     rate.Add(8.0, 1.0);
   }
   EXPECT_NEAR(rate.PerSecond(), 0.125, 0.125 * 0.01);
