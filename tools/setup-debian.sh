@@ -10,13 +10,15 @@ packages=(
   # host libraries
   libbullet-dev libeigen3-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  # test oracles: MuJoCo (needs qhull for its CMake config), libfixmath
-  libmujoco-dev libqhull-dev libfixmath-dev valgrind
+  # test oracles: MuJoCo (its CMake config needs qhull and OpenGL: libOpenGL, libGLX and the
+  # GL headers, though felis never draws with it), libfixmath
+  libmujoco-dev libqhull-dev libopengl-dev libglx-dev libgl-dev libfixmath-dev valgrind
   # cross build and target tests
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
-  # CAN: codec fuzzing, candump log tools, and the vcan VM (Debian's kernel has the CAN modules)
+  # CAN: codec fuzzing, candump log tools, and the vcan VM (Debian's kernel has the CAN modules;
+  # the VM's initramfs is the static busybox, which tests/hil/run_vcan.sh checks with `file`)
   clang-14 libclang-rt-14-dev can-utils python3-can qemu-system-x86 linux-image-amd64 busybox-static
-  cpio kmod python3-canmatrix
+  file cpio kmod python3-canmatrix
   # ---- demo report (tools/report; owner: demo): headless Chromium for its browser test, node
   chromium nodejs
 )

@@ -72,7 +72,15 @@ fi
 # ---------- 2. QEMU VM with Debian's kernel ----------
 echo "HIL: no CAN in this kernel ($(uname -r)): running in a QEMU VM"
 command -v qemu-system-x86_64 >/dev/null || fail "qemu-system-x86_64 missing (tools/setup-debian.sh installs qemu-system-x86)"
-[ -x /bin/busybox ] && file -L /bin/busybox | grep -q 'statically linked' || fail "static /bin/busybox missing (busybox-static)"
+# The initramfs holds busybox alone, without libraries: it must be the static build. Debian's
+# busybox-static installs it as /bin/busybox (and replaces the dynamic busybox package).
+command -v file >/dev/null || fail "the file command is missing (tools/setup-debian.sh installs the package file)"
+[ -x /bin/busybox ] || fail "/bin/busybox missing (tools/setup-debian.sh installs busybox-static)"
+busybox_kind=$(file -bL /bin/busybox)
+case "$busybox_kind" in
+  *"statically linked"* | *"static-pie linked"*) ;;
+  *) fail "/bin/busybox is not statically linked ($busybox_kind): install busybox-static" ;;
+esac
 [ -n "$QEMU_EXIT" ] && [ -x "$QEMU_EXIT" ] || fail "qemu_exit helper missing"
 T0=$(t)
 KPKG=$(dpkg-query -W -f='${Depends}' linux-image-amd64 2>/dev/null | grep -oE 'linux-image-[0-9][^ ,]*-amd64' | head -1 || true)

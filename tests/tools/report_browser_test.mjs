@@ -20,7 +20,34 @@ const args = Object.fromEntries(process.argv.slice(2).reduce((acc, a, i, all) =>
 for (const k of ['felis', 'out', 'report-dir', 'policies']) {
   if (!args[k]) { console.error(`missing --${k}`); process.exit(2); }
 }
+// What this test runs on must be there and new enough, or it says so (not a stack trace from
+// deep inside playwright-core): the installed playwright-core's own `engines` says which node.
 const require = createRequire(path.join(path.resolve(args['report-dir']), 'package.json'));
+let playwrightPackage;
+try {
+  playwrightPackage = require('playwright-core/package.json');
+} catch {
+  console.error(`playwright-core is not installed in ${args['report-dir']}: run \`npm ci\` there ` +
+                '(tools/setup-debian.sh does)');
+  process.exit(1);
+}
+const needNode = /^>=\s*(\d+)(?:\.(\d+))?/.exec(playwrightPackage.engines?.node ?? '');
+if (needNode) {
+  const [major, minor] = process.versions.node.split('.').map(Number);
+  const wantMajor = Number(needNode[1]), wantMinor = Number(needNode[2] ?? 0);
+  if (major < wantMajor || (major === wantMajor && minor < wantMinor)) {
+    console.error(`node ${process.versions.node} is too old for playwright-core ` +
+                  `${playwrightPackage.version}, which needs node ${playwrightPackage.engines.node}: ` +
+                  'install a newer nodejs, or pin a playwright-core in tools/report/package.json ' +
+                  'whose engines allow this one');
+    process.exit(1);
+  }
+}
+const chromiumPath = '/usr/bin/chromium';
+if (!existsSync(chromiumPath)) {
+  console.error(`${chromiumPath} missing: the test drives Debian's chromium (tools/setup-debian.sh installs it)`);
+  process.exit(1);
+}
 const { chromium } = require('playwright-core');
 
 let failed = 0, passed = 0;
@@ -49,7 +76,7 @@ console.log(`report at ${url}`);
 
 const profile = mkdtempSync(path.join(tmpdir(), 'felis-chromium-'));
 const context = await chromium.launchPersistentContext(profile, {
-  executablePath: '/usr/bin/chromium',
+  executablePath: chromiumPath,
   headless: true,
   viewport: { width: 1280, height: 900 },
   args: ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run', '--disable-background-networking',
