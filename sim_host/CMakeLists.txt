@@ -23,7 +23,8 @@ add_library(felis_sim STATIC
   src/rollout.cpp
   src/planner.cpp
   src/variation.cpp
-  src/evaluation.cpp)
+  src/evaluation.cpp
+  src/file_read.cpp)
 target_include_directories(felis_sim PUBLIC include)
 target_compile_definitions(felis_sim PRIVATE FELIS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(felis_sim

@@ -5,6 +5,7 @@ find_package(nlohmann_json REQUIRED)
 
 add_executable(felis
   felis/main.cpp
+  felis/cli_checks.cpp
   felis/cmd_drop.cpp
   felis/cmd_params.cpp
   felis/cmd_train.cpp

@@ -2,6 +2,7 @@
 #include "felis/sim/evaluation.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <mutex>
 #include <thread>
 
@@ -15,6 +16,19 @@ std::vector<PostureDeg> TableTwoGrid() {
     for (double theta : {0.0, 15.0, -15.0}) cases.push_back({psi, theta});
   }
   return cases;
+}
+
+double ScoredTiltDeg(const LandingReport& landing) {
+  return landing.landed ? landing.tilt_deg : kNotLandedTiltDeg;
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double idx = q * static_cast<double>(v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(idx));
+  const size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (v[hi] - v[lo]) * (idx - static_cast<double>(lo));
 }
 
 uint64_t CaseSeed(uint64_t seed, size_t case_index) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "felis/sim/robot_params.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -8,6 +9,8 @@
 #include <set>
 #include <sstream>
 #include <variant>
+
+#include "felis/sim/file_read.hpp"
 
 #ifndef FELIS_SOURCE_DIR
 #error "FELIS_SOURCE_DIR must be defined by the build"
@@ -141,6 +144,60 @@ void CheckConsistency(const RobotParams& p, const std::string& origin) {
   }
 }
 
+// Parses JSON text, refusing what nlohmann::json accepts quietly: a key given twice in one
+// object (the later value would win, so a file could say one thing and mean another), and a
+// number beyond double range (its own error names neither the file nor the key).
+Json ParseRejectingDuplicates(const std::string& text, const std::string& origin) {
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;  // the key whose value is being read
+  };
+  std::vector<Frame> frames;
+  auto path = [&frames]() {
+    std::string out;
+    for (const Frame& f : frames) {
+      if (f.object && !f.key.empty()) out += (out.empty() ? "" : ".") + f.key;
+    }
+    return out.empty() ? std::string("(top level)") : out;
+  };
+  auto on_event = [&](int /*depth*/, Json::parse_event_t event, Json& parsed) {
+    switch (event) {
+      case Json::parse_event_t::object_start:
+        frames.push_back({true, {}, ""});
+        break;
+      case Json::parse_event_t::array_start:
+        frames.push_back({false, {}, ""});
+        break;
+      case Json::parse_event_t::object_end:
+      case Json::parse_event_t::array_end:
+        frames.pop_back();
+        break;
+      case Json::parse_event_t::key: {
+        Frame& f = frames.back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second) {
+          throw ParamError(origin + ": " + path() + ": given twice (one key, one value)");
+        }
+        break;
+      }
+      case Json::parse_event_t::value:
+        break;
+    }
+    return true;
+  };
+  try {
+    return Json::parse(text, on_event);
+  } catch (const Json::parse_error& e) {
+    throw ParamError(origin + ": not valid JSON: " + e.what());
+  } catch (const Json::out_of_range& e) {  // 406: a number that overflows a double
+    std::string what = e.what();
+    const size_t tag_end = what.find("] ");
+    if (tag_end != std::string::npos) what.erase(0, tag_end + 2);
+    throw ParamError(origin + ": " + path() + ": " + what);
+  }
+}
+
 }  // namespace
 
 RobotParams DefaultRobotParams() {
@@ -156,15 +213,29 @@ RobotParams DefaultRobotParams() {
   return p;
 }
 
-RobotParams ParseRobotParams(const std::string& json_text, const std::string& origin) {
-  Json doc;
-  try {
-    doc = Json::parse(json_text);
-  } catch (const Json::parse_error& e) {
-    throw ParamError(origin + ": not valid JSON: " + e.what());
-  }
+RobotParams ParseRobotParams(const std::string& json_text, const std::string& origin,
+                             const std::vector<ParamOverride>& overrides) {
+  Json doc = ParseRejectingDuplicates(json_text, origin);
   if (!doc.is_object()) throw ParamError(origin + ": top level must be a JSON object");
-
+  std::string where = origin;  // what errors name: the file, and the overrides when there are
+  if (!overrides.empty()) {
+    std::ostringstream with;
+    with << origin << " (with";
+    for (const ParamOverride& o : overrides) with << " " << o.option << " " << o.value;
+    with << ")";
+    where = with.str();
+  }
+  {
+    RobotParams scratch{};
+    const std::vector<Entry> schema = Schema(&scratch);
+    for (const ParamOverride& o : overrides) {
+      const bool known_key =
+          std::any_of(schema.begin(), schema.end(), [&](const Entry& e) { return o.key == e.key; });
+      if (!known_key) throw std::logic_error(o.option + ": overrides unknown key " + o.key);
+      const auto dot = o.key.find('.');
+      doc[o.key.substr(0, dot)][o.key.substr(dot + 1)] = o.value;
+    }
+  }
   RobotParams p = DefaultRobotParams();
   std::set<std::string> known;
   for (const Entry& e : Schema(&p)) {
@@ -173,21 +244,21 @@ RobotParams ParseRobotParams(const std::string& json_text, const std::string& or
     const auto dot = key.find('.');
     const std::string section = key.substr(0, dot), name = key.substr(dot + 1);
     if (!doc.contains(section) || !doc[section].is_object())
-      Fail(origin, section, "missing section");
+      Fail(where, section, "missing section");
     const Json& sec = doc[section];
-    if (!sec.contains(name)) Fail(origin, key, std::string("missing (unit ") + e.unit + ")");
+    if (!sec.contains(name)) Fail(where, key, std::string("missing (unit ") + e.unit + ")");
     const Json& v = sec[name];
-    if (!v.is_number()) Fail(origin, key, "must be a number");
+    if (!v.is_number()) Fail(where, key, "must be a number");
     const double x = v.get<double>();
     if (!std::isfinite(x) || x < e.min || x > e.max) {
       std::ostringstream msg;
       msg << "value " << x << " " << e.unit << " out of range [" << e.min << ", " << e.max << "]";
-      Fail(origin, key, msg.str());
+      Fail(where, key, msg.str());
     }
     if (auto* d = std::get_if<double*>(&e.field)) {
       **d = x;
     } else {
-      if (std::floor(x) != x) Fail(origin, key, "must be a whole number");
+      if (std::floor(x) != x) Fail(where, key, "must be a whole number");
       *std::get<int*>(e.field) = static_cast<int>(x);
     }
   }
@@ -195,36 +266,38 @@ RobotParams ParseRobotParams(const std::string& json_text, const std::string& or
   known.insert("controller.action_levels_deg");
   const Json* levels = doc.contains("controller") ? &doc["controller"] : nullptr;
   if (levels == nullptr || !levels->contains("action_levels_deg")) {
-    Fail(origin, "controller.action_levels_deg", "missing (unit deg)");
+    Fail(where, "controller.action_levels_deg", "missing (unit deg)");
   }
   const Json& arr = (*levels)["action_levels_deg"];
   if (!arr.is_array() || arr.size() < 2 || arr.size() > 9) {
-    Fail(origin, "controller.action_levels_deg", "must be an array of 2..9 numbers");
+    Fail(where, "controller.action_levels_deg", "must be an array of 2..9 numbers");
   }
   p.controller.action_levels_deg.clear();
   for (const Json& v : arr) {
-    if (!v.is_number()) Fail(origin, "controller.action_levels_deg", "must hold numbers");
+    if (!v.is_number()) Fail(where, "controller.action_levels_deg", "must hold numbers");
     p.controller.action_levels_deg.push_back(v.get<double>());
   }
   // Unknown keys are typos until proven otherwise.
   for (auto sec = doc.begin(); sec != doc.end(); ++sec) {
     if (sec.key().rfind('_', 0) == 0) continue;
-    if (!sec->is_object()) Fail(origin, sec.key(), "unknown key");
+    if (!sec->is_object()) Fail(where, sec.key(), "unknown key");
     for (auto it = sec->begin(); it != sec->end(); ++it) {
       const std::string full = sec.key() + "." + it.key();
-      if (it.key().rfind('_', 0) != 0 && known.count(full) == 0) Fail(origin, full, "unknown key");
+      if (it.key().rfind('_', 0) != 0 && known.count(full) == 0) Fail(where, full, "unknown key");
     }
   }
-  CheckConsistency(p, origin);
+  CheckConsistency(p, where);
   return p;
 }
 
-RobotParams LoadRobotParams(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ParamError(path + ": cannot open robot parameter file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseRobotParams(ss.str(), path);
+RobotParams LoadRobotParams(const std::string& path, const std::vector<ParamOverride>& overrides) {
+  std::string text;
+  try {
+    text = ReadWholeFile(path, "robot parameter file");
+  } catch (const std::runtime_error& e) {
+    throw ParamError(e.what());
+  }
+  return ParseRobotParams(text, path, overrides);
 }
 
 std::string DescribeRobotParamSchema() {
@@ -232,8 +305,8 @@ std::string DescribeRobotParamSchema() {
   std::ostringstream out;
   char line[256];
   for (const Entry& e : Schema(&p)) {
-    std::snprintf(line, sizeof line, "%-36s %12.10g %-18s [%g, %g]  %s\n", e.key, e.def, e.unit, e.min,
-                  e.max, e.doc);
+    std::snprintf(line, sizeof line, "%-36s %12.10g %-18s [%g, %g]  %s\n", e.key, e.def, e.unit,
+                  e.min, e.max, e.doc);
     out << line;
   }
   out << "controller.action_levels_deg          [-90,-45,0,45,90] deg  each within "

@@ -17,6 +17,10 @@ gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "sim")
 add_test(NAME felis_drop_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli -P ${CMAKE_CURRENT_SOURCE_DIR}/drop_cli.cmake)
 set_tests_properties(felis_drop_cli PROPERTIES LABELS "sim;cli")
+add_test(NAME felis_input_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/input -DROBOT=${CMAKE_SOURCE_DIR}/config/robot.json
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/input_cli.cmake)
+set_tests_properties(felis_input_cli PROPERTIES LABELS "sim;cli" TIMEOUT 300)
 
 # ---- MuJoCo cross-engine tests (owner: mj; tests/sim/mujoco builds test_cross_engine.cpp) ----
 if(TARGET felis_mujoco)

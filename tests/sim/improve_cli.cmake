@@ -7,7 +7,8 @@ include(${CMAKE_CURRENT_LIST_DIR}/cli_helpers.cmake)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 
-expect_fail("cannot open policy file" improve --policy ${WORK}/none.qtab --out ${WORK}/e1)
+expect_fail("none.qtab: cannot read policy file: No such file" improve --policy ${WORK}/none.qtab
+            --out ${WORK}/e1)
 file(WRITE ${WORK}/corrupt.qtab "FQTB garbage")
 expect_fail("refused policy table" improve --policy ${WORK}/corrupt.qtab --out ${WORK}/e2)
 expect_fail("--drops" improve --drops 0)
@@ -57,6 +58,28 @@ expect_same_as_a(d "a finished 1-iteration run extended to 2")
 expect_fail("finished 2 iterations, more than --iterations 1"
             improve --resume ${WORK}/d --iterations 1)
 expect_same_as_a(d "a refused resume")
+# A new run into a directory that holds one is refused (unless --force); --resume refuses the
+# options that would change the run (only --iterations, --threads, --checkpoint-every change).
+expect_fail("${WORK}/d already holds a run" ${args} --out ${WORK}/d)
+expect_fail("--drops 3 (the run has 2); --seed 4 (the run has 3)"
+            improve --resume ${WORK}/d --drops 3 --seed 4)
+expect_fail("--policy paper (the run has extended)" improve --resume ${WORK}/d --policy paper)
+expect_fail("--margin 5 (the run has 3)" improve --resume ${WORK}/d --margin 5)
+expect_fail("--no-mirror (the run has the mirror on)" improve --resume ${WORK}/d --no-mirror)
+expect_fail("--out excludes --resume" improve --resume ${WORK}/d --out ${WORK}/x)
+expect_same_as_a(d "a resume refused for its options")
+# A run killed (SIGKILL: no chance to save) before its first interval's checkpoint left one,
+# written at the start, that a resumed run continues from.
+execute_process(COMMAND timeout -s KILL 1 ${FELIS} ${args} --threads 1 --checkpoint-every 3600
+                        --out ${WORK}/k RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc MATCHES "^(137|.*[Kk]illed.*)$")  # timeout kills its own process group too
+  message(FATAL_ERROR "the run to kill ended by itself (exit ${rc}) before 1 s:\n${err}")
+endif()
+run_interrupted(2 err improve --resume ${WORK}/k --threads 1)
+string(FIND "${err}" "resuming ${WORK}/k at iteration 1, drop 0 of 2" resumed)
+if(resumed EQUAL -1)
+  message(FATAL_ERROR "the killed run did not resume from its start:\n${err}")
+endif()
 file(STRINGS ${WORK}/a/improve.csv rows)
 list(LENGTH rows n)
 if(NOT n EQUAL 5)

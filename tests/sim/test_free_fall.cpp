@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "felis/sim/evaluation.hpp"
 #include "felis/sim/open_loop.hpp"
 #include "felis/sim/trace.hpp"
 
@@ -25,6 +26,21 @@ TEST(FreeFall, FallTimeIsSqrtTwoHOverG) {
     const double expected = std::sqrt(2.0 * h / p.drop.gravity_m_s2);
     EXPECT_NEAR(r.fall_time_s, expected, 0.01 * expected) << "h = " << h;
   }
+}
+
+TEST(FreeFall, AFallThatNeverLandsScoresAsTheWorst) {
+  RobotParams p = DefaultRobotParams();
+  p.drop.height_m = 100.0;  // about 9 s of fall at g/4, beyond drop.max_fall_s = 5 s
+  const LandingReport r = RunOpenLoopDrop(p, {0.0, 0.0, 1}, {});
+  ASSERT_FALSE(r.landed);
+  EXPECT_FALSE(r.on_feet);
+  EXPECT_EQ(r.tilt_deg, 0.0);  // the empty report: what a summary must not count
+  EXPECT_EQ(ScoredTiltDeg(r), kNotLandedTiltDeg);
+  const LandingReport upright = RunOpenLoopDrop(DefaultRobotParams(), {0.0, 0.0, 1}, {});
+  ASSERT_TRUE(upright.landed);
+  EXPECT_EQ(ScoredTiltDeg(upright), upright.tilt_deg);
+  // One landing and two that never landed: the median is the worst, not 0.
+  EXPECT_EQ(Percentile({ScoredTiltDeg(upright), ScoredTiltDeg(r), ScoredTiltDeg(r)}, 0.5), 180.0);
 }
 
 TEST(FreeFall, UnlearnedRobotLandsOnItsBackOrSide) {
@@ -80,7 +96,8 @@ TEST(FreeFall, FallingCatEffectRollsWithZeroMomentum) {
   EXPECT_GT(rolled_deg, 45.0);
   EXPECT_LT(max_l, 0.035 * r.peak_body_angmom_kg_m2_s);
   // Sweeping the other way rolls the other way.
-  const LandingReport mirror = RunOpenLoopDrop(p, {180.0, 0.0, 1}, {24, 4, 0, 20, 24, 4, 0, 20, 24});
+  const LandingReport mirror =
+      RunOpenLoopDrop(p, {180.0, 0.0, 1}, {24, 4, 0, 20, 24, 4, 0, 20, 24});
   EXPECT_LT(r.psi_deg * mirror.psi_deg, 0.0);
 }
 
@@ -88,7 +105,8 @@ TEST(FreeFall, SameSeedSameTraceBitForBit) {
   const RobotParams p = DefaultRobotParams();
   auto trace = [&](uint64_t seed) {
     std::ostringstream out;
-    RunOpenLoopDrop(p, {150.0, 5.0, seed}, kSweep, [&](const Plant& plant) { WriteTraceRow(plant, out); });
+    RunOpenLoopDrop(p, {150.0, 5.0, seed}, kSweep,
+                    [&](const Plant& plant) { WriteTraceRow(plant, out); });
     return out.str();
   };
   const std::string a = trace(7), b = trace(7), c = trace(8);

@@ -100,5 +100,68 @@ TEST(RobotParams, InconsistentRatesAreRejected) {
   ExpectRejected(doc, "controller.action_levels_deg");
 }
 
+// Expects ParseRobotParams(text) to fail naming every string of `names`.
+void ExpectTextRejected(const std::string& text, std::initializer_list<std::string> names) {
+  try {
+    ParseRobotParams(text, "test.json");
+    FAIL() << "accepted: " << text.substr(0, 200);
+  } catch (const ParamError& e) {
+    for (const std::string& name : names) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(RobotParams, KeyGivenTwiceIsNamed) {
+  // nlohmann::json keeps the later value: the file would say 0.099 and fly 5.0.
+  std::string text = CommittedFile();
+  const std::string key = "\"rear_mass_kg\": 0.099";
+  const size_t at = text.find(key);
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + key.size(), ", \"rear_mass_kg\": 5.0");
+  ExpectTextRejected(text, {"test.json", "body.rear_mass_kg", "given twice"});
+  // The same name in two objects is two keys.
+  EXPECT_NO_THROW(ParseRobotParams(CommittedFile(), "robot.json"));
+}
+
+TEST(RobotParams, NumberBeyondDoubleNamesFileAndKey) {
+  std::string text = CommittedFile();
+  const std::string key = "\"rear_mass_kg\": 0.099";
+  const size_t at = text.find(key);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, key.size(), "\"rear_mass_kg\": 1e999");
+  ExpectTextRejected(text, {"test.json", "body.rear_mass_kg", "1e999"});
+}
+
+TEST(RobotParams, UnreadableFileNamesPathAndReason) {
+  try {
+    LoadRobotParams(FELIS_SOURCE_DIR);  // a directory
+    FAIL() << "read a directory";
+  } catch (const ParamError& e) {
+    EXPECT_NE(std::string(e.what()).find(std::string(FELIS_SOURCE_DIR) + ": cannot read"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("directory"), std::string::npos) << e.what();
+  }
+  try {
+    LoadRobotParams("/nonexistent/robot.json");
+    FAIL() << "read a missing file";
+  } catch (const ParamError& e) {
+    EXPECT_NE(std::string(e.what()).find("No such file"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RobotParams, OverrideIsCheckedAsTheFileAndNamesTheOption) {
+  const std::string path = std::string(FELIS_SOURCE_DIR) + "/config/robot.json";
+  EXPECT_DOUBLE_EQ(LoadRobotParams(path, {{"drop.height_m", 0.5, "--height"}}).drop.height_m, 0.5);
+  try {
+    LoadRobotParams(path, {{"drop.height_m", -1.0, "--height"}});
+    FAIL() << "accepted a negative height";
+  } catch (const ParamError& e) {
+    EXPECT_NE(std::string(e.what()).find("--height -1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("drop.height_m"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace felis::sim

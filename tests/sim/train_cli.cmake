@@ -44,6 +44,43 @@ execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/m2/q.f64 ${WOR
 if(same EQUAL 0)
   message(FATAL_ERROR "--mirror made no difference to the learnt table")
 endif()
+# A run killed before its first interval's checkpoint (here: SIGKILL, no chance to save) still
+# left one, written at the start: it resumes to the uninterrupted run's result.
+execute_process(COMMAND timeout -s KILL 1 ${FELIS} train --mode paper --episodes 60 --seed 9
+                        --threads 1 --checkpoint-every 3600 --out ${WORK}/k
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc MATCHES "^(137|.*[Kk]illed.*)$")  # timeout kills its own process group too
+  message(FATAL_ERROR "the run to kill ended by itself (exit ${rc}) before 1 s:\n${err}")
+endif()
+run(${FELIS} train --resume ${WORK}/k --threads 2)
+foreach(f policy.qtab learning.csv q.f64)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/k/${f} ${WORK}/c/${f}
+                  RESULT_VARIABLE same)
+  if(NOT same EQUAL 0)
+    message(FATAL_ERROR "a run killed before its first checkpoint, resumed, differs in ${f}")
+  endif()
+endforeach()
+# A new run into a directory that holds one is refused, and --force starts it afresh.
+expect_fail("${WORK}/k already holds a run (checkpoint.json, q.f64, learning.csv, policy.qtab)"
+            train --mode paper --episodes 16 --seed 7 --out ${WORK}/k)
+run(${FELIS} train --mode paper --episodes 16 --seed 7 --threads 2 --out ${WORK}/k --force)
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/k/policy.qtab ${GOLDEN}
+                RESULT_VARIABLE same)
+if(NOT same EQUAL 0)
+  message(FATAL_ERROR "train --force into a used directory did not start afresh")
+endif()
+# --resume continues the checkpoint's run: options that would change it are refused, named
+# (given as they are, or leaving --mode out, is fine; --threads and --checkpoint-every change).
+expect_fail("--episodes 300 (the run has 16)" train --resume ${WORK}/k --episodes 300)
+expect_fail("--seed 8 (the run has 7); --alpha 0.5 (the run has 1)"
+            train --resume ${WORK}/k --seed 8 --alpha 0.5)
+expect_fail("--mode extended (the run has paper)" train --mode extended --resume ${WORK}/k)
+expect_fail("--noise on (the run has off)" train --resume ${WORK}/k --noise on)
+expect_fail("--mirror (the run has it off)" train --resume ${WORK}/k --mirror)
+expect_fail("--out excludes --resume" train --resume ${WORK}/k --out ${WORK}/x)
+expect_fail("--force excludes --resume" train --resume ${WORK}/k --force)
+run(${FELIS} train --resume ${WORK}/k --seed 7 --episodes 16 --mode paper --threads 1
+    --checkpoint-every 5)
 # Bad input: clear errors.
 expect_fail("no checkpoint" train --resume ${WORK}/nothing)
 file(WRITE ${WORK}/file "x")

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -17,13 +18,60 @@
 namespace felis::tools {
 
 void EnsureDirectory(const std::string& dir) {
-  struct stat st {};
-  if (::stat(dir.c_str(), &st) == 0) {
-    if (!S_ISDIR(st.st_mode)) throw std::runtime_error(dir + ": exists and is not a directory");
-  } else if (::mkdir(dir.c_str(), 0755) != 0) {
-    throw std::runtime_error(dir + ": cannot create directory");
+  if (dir.empty()) throw std::runtime_error("an empty directory name");
+  // Each prefix ending before a '/', then the whole: mkdir -p.
+  for (size_t at = dir.find('/', 1);; at = dir.find('/', at + 1)) {
+    const std::string part = dir.substr(0, at);
+    struct stat st {};
+    if (::stat(part.c_str(), &st) == 0) {
+      if (!S_ISDIR(st.st_mode)) throw std::runtime_error(part + ": exists and is not a directory");
+    } else if (::mkdir(part.c_str(), 0755) != 0 && errno != EEXIST) {
+      throw std::runtime_error(part + ": cannot create directory: " + std::strerror(errno));
+    }
+    if (at == std::string::npos) break;
   }
-  if (::access(dir.c_str(), W_OK) != 0) throw std::runtime_error(dir + ": not writable");
+  if (::access(dir.c_str(), W_OK) != 0) {
+    throw std::runtime_error(dir + ": not writable: " + std::strerror(errno));
+  }
+}
+
+const char* const kRunFiles[7] = {"checkpoint.json", "q.f64",     "learning.csv", "policy.qtab",
+                                  "improve.json",    "base.qtab", "improve.csv"};
+
+void PrepareNewRunDirectory(const std::string& dir, bool force) {
+  std::string found;
+  for (const char* name : kRunFiles) {
+    const std::string path = dir + "/" + name;
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) continue;
+    if (force) {
+      if (std::remove(path.c_str()) != 0) {
+        throw std::runtime_error(path + ": cannot remove: " + std::strerror(errno));
+      }
+    } else {
+      found += (found.empty() ? "" : ", ") + std::string(name);
+    }
+  }
+  if (!found.empty()) {
+    throw std::runtime_error(dir + " already holds a run (" + found + "): --resume " + dir +
+                             " continues it, --force overwrites it, or choose another --out");
+  }
+}
+
+void RefuseResumeConflicts(const std::string& dir, const std::vector<ResumeSetting>& settings,
+                           const std::string& changeable) {
+  std::string conflicts;
+  for (const ResumeSetting& s : settings) {
+    if (!s.given || !s.differs) continue;
+    conflicts += (conflicts.empty() ? "" : "; ") + s.option +
+                 (s.given_value.empty() ? "" : " " + s.given_value) + " (the run has " +
+                 s.saved_value + ")";
+  }
+  if (!conflicts.empty()) {
+    throw std::runtime_error("--resume " + dir + " continues the run its checkpoint holds; " +
+                             conflicts + ". Leave these out or start a new run (--out); only " +
+                             changeable + " may change on --resume");
+  }
 }
 
 void WriteFileAtomic(const std::string& path, const std::string& bytes) {
@@ -103,15 +151,32 @@ void SaveCheckpoint(const std::string& dir, const CheckpointMeta& meta,
   WriteFileAtomic(dir + "/checkpoint.json", j.dump(2) + "\n");  // last: it commits the others
 }
 
-CheckpointMeta LoadCheckpoint(const std::string& dir, felis::sim::QFunction* q,
-                              std::vector<felis::sim::EpisodeResult>* history) {
+namespace {
+
+nlohmann::json ReadCheckpointJson(const std::string& dir) {
   const std::string meta_path = dir + "/checkpoint.json";
   std::ifstream in(meta_path);
   if (!in) throw std::runtime_error(meta_path + ": no checkpoint to resume from");
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
   if (j.is_discarded() || !j.is_object() || j.value("format", "") != "felis-checkpoint-1") {
     throw std::runtime_error(meta_path + ": not a felis checkpoint (corrupt?)");
   }
+  return j;
+}
+
+}  // namespace
+
+std::string LoadCheckpointMode(const std::string& dir) {
+  const nlohmann::json j = ReadCheckpointJson(dir);
+  if (!j.contains("mode") || !j["mode"].is_string()) {
+    throw std::runtime_error(dir + "/checkpoint.json: cannot resume: no mode");
+  }
+  return j["mode"].get<std::string>();
+}
+
+CheckpointMeta LoadCheckpoint(const std::string& dir, felis::sim::QFunction* q,
+                              std::vector<felis::sim::EpisodeResult>* history) {
+  const nlohmann::json j = ReadCheckpointJson(dir);
   CheckpointMeta m;
   try {
     m.mode = j.at("mode").get<std::string>();

@@ -17,6 +17,7 @@
 #include "demo_serve.hpp"
 #include "felis/sim/policy_file.hpp"
 #include "felis/sim/variation.hpp"
+#include "policy_load.hpp"
 #include "progress.hpp"
 #include "run_control.hpp"
 
@@ -155,7 +156,7 @@ NamedPolicy TryLoad(const std::string& name, const std::string& name_or_path,
     return p;
   }
   try {
-    p.policy = std::make_unique<sim::Policy>(sim::LoadPolicy(name_or_path, params));
+    p.policy = std::make_unique<sim::Policy>(LoadPolicyFile(name_or_path, params));
   } catch (const std::exception& e) {
     p.reason = e.what();
   }
@@ -173,7 +174,7 @@ int RunDemo(const CommonOptions& common, const DemoOptions& o) {
   const sim::RobotParams loaded = sim::LoadRobotParams(common.robot_params_path);
   const sim::RobotParams params = o.noise == "on" ? loaded : sim::WithoutSensorNoise(loaded);
   const ReportSources src = LoadReportSources();  // fail before the long steps
-  const sim::Policy flown = sim::LoadPolicy(o.policy, params);
+  const sim::Policy flown = LoadPolicyFile(o.policy, params);
   const int threads = ThreadsOrAllCores(o.threads);
   const sim::DropSetup setup{o.psi0_deg, o.theta0_deg, o.seed};
 
@@ -221,6 +222,17 @@ int RunDemo(const CommonOptions& common, const DemoOptions& o) {
       progress.Update(3);
     }
     progress.Finish();
+  }
+  // A replay that never touched the ground has no landing to show or compare: say so rather
+  // than write a page of empty landings (drop.height_m, drop.gravity_m_s2 or drop.max_fall_s).
+  for (const json& f : data["flights"]) {
+    if (!f["landing"]["landed"].get<bool>()) {
+      char limit[32];
+      std::snprintf(limit, sizeof limit, "%g", params.drop.max_fall_s);
+      throw std::runtime_error("the flight \"" + f["label"].get<std::string>() +
+                               "\" never touched the ground within drop.max_fall_s = " + limit +
+                               " s (" + common.robot_params_path + ")");
+    }
   }
 
   for (const NamedPolicy& p : policies) {
@@ -291,7 +303,7 @@ Runner AddDemoCommand(CLI::App& app, const CommonOptions& common) {
       ->capture_default_str()
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--threads", o->threads, "worker threads for the grid (default: all cores)")
-      ->check(CLI::Range(0, 256));
+      ->check(CLI::Range(1, 256));
   return [&common, o]() { return RunDemo(common, *o); };
 }
 

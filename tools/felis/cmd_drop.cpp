@@ -13,19 +13,26 @@
 #include "felis/sim/variation.hpp"
 #include "landing_json.hpp"
 #include "parse_int.hpp"
+#include "policy_load.hpp"
 
 namespace felis::tools {
 namespace {
 
 struct DropOptions {
   double psi0_deg = 180.0, theta0_deg = 0.0;
-  double height_m = -1, gravity_m_s2 = -1, dt_s = -1;  // < 0: from the parameter file
+  // Replace the parameter file's value when given (CLI11 counts them): no value is "not given".
+  double height_m = 0, gravity_m_s2 = 0, dt_s = 0;
+  CLI::Option *height = nullptr, *gravity = nullptr, *dt = nullptr;
   std::string actions, trace_path, policy, noise = "on";
   uint64_t seed = 1;
   bool json = false;
 };
 
 std::vector<int> ParseActions(const std::string& list) {
+  // getline drops a last empty item: "3," would read as "3".
+  if (!list.empty() && list.back() == ',') {
+    throw std::invalid_argument("--actions: '" + list + "' ends with a comma");
+  }
   std::vector<int> actions;
   std::stringstream ss(list);
   std::string item;
@@ -39,21 +46,15 @@ std::vector<int> ParseActions(const std::string& list) {
   return actions;
 }
 
-// Applies command-line overrides by re-validating through the parameter parser, so an override
-// gets the same range checks (and the same error naming the key) as the file.
+// The parameter file with the command-line overrides in it: each is checked as the file's own
+// value is (same range, an error naming the option and the key).
 sim::RobotParams LoadWithOverrides(const CommonOptions& common, const DropOptions& o) {
-  std::ifstream in(common.robot_params_path);
-  if (!in)
-    throw std::runtime_error(common.robot_params_path + ": cannot open robot parameter file");
-  nlohmann::json doc = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (doc.is_discarded()) {
-    return sim::LoadRobotParams(common.robot_params_path);  // reports the JSON error
-  }
-  if (o.height_m >= 0) doc["drop"]["height_m"] = o.height_m;
-  if (o.gravity_m_s2 >= 0) doc["drop"]["gravity_m_s2"] = o.gravity_m_s2;
-  if (o.dt_s >= 0) doc["drop"]["physics_dt_s"] = o.dt_s;
-  return sim::ParseRobotParams(doc.dump(),
-                               common.robot_params_path + " (with command-line overrides)");
+  std::vector<sim::ParamOverride> overrides;
+  if (o.height->count() > 0) overrides.push_back({"drop.height_m", o.height_m, "--height"});
+  if (o.gravity->count() > 0)
+    overrides.push_back({"drop.gravity_m_s2", o.gravity_m_s2, "--gravity"});
+  if (o.dt->count() > 0) overrides.push_back({"drop.physics_dt_s", o.dt_s, "--dt"});
+  return sim::LoadRobotParams(common.robot_params_path, overrides);
 }
 
 }  // namespace
@@ -66,11 +67,12 @@ Runner AddDropCommand(CLI::App& app, const CommonOptions& common) {
   app.add_option("--theta0", o->theta0_deg, "initial pitch of the long axis, deg (+ = head up)")
       ->capture_default_str()
       ->check(CLI::Range(-90.0, 90.0));
-  app.add_option("--height", o->height_m,
-                 "lowest point above the ground at release, m "
-                 "(default: drop.height_m = 1.0)");
-  app.add_option("--gravity", o->gravity_m_s2, "gravity, m/s^2 (default: drop.gravity_m_s2 = g/4)");
-  app.add_option("--dt", o->dt_s, "physics step, s (default: drop.physics_dt_s = 0.0002)");
+  o->height = app.add_option("--height", o->height_m,
+                             "lowest point above the ground at release, m "
+                             "(default: drop.height_m = 1.0)");
+  o->gravity = app.add_option("--gravity", o->gravity_m_s2,
+                              "gravity, m/s^2 (default: drop.gravity_m_s2 = g/4)");
+  o->dt = app.add_option("--dt", o->dt_s, "physics step, s (default: drop.physics_dt_s = 0.0002)");
   app.add_option("--actions", o->actions,
                  "open-loop action indices 0..24, comma separated, one per policy period (0.1 s); "
                  "the last is held. Without it the servos hold neutral (the unlearned robot)");
@@ -102,7 +104,7 @@ Runner AddDropCommand(CLI::App& app, const CommonOptions& common) {
     if (o->policy.empty()) {
       r = sim::RunOpenLoopDrop(params, setup, actions, observer);
     } else {
-      const sim::Policy policy = sim::LoadPolicy(o->policy, params);
+      const sim::Policy policy = LoadPolicyFile(o->policy, params);
       r = sim::FlyClosedLoop(params, setup, policy,
                              [&](const sim::Plant& p, const fw::TickOutputs&) {
                                if (observer) observer(p);

@@ -10,6 +10,8 @@
 #include "felis/sim/sarsa.hpp"
 #include "felis/sim/variation.hpp"
 #include "initial_conditions.hpp"
+#include "landing_json.hpp"
+#include "policy_load.hpp"
 #include "progress.hpp"
 #include "run_control.hpp"
 
@@ -35,15 +37,6 @@ sim::RobotParams CaseParams(const sim::RobotParams& p, const EvalOptions& o, uin
   return o.noise == "off" ? sim::WithoutSensorNoise(r) : r;
 }
 
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const double idx = q * static_cast<double>(v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(idx));
-  const size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (v[hi] - v[lo]) * (idx - static_cast<double>(lo));
-}
-
 std::vector<int> ActionsOf(const sim::Flight& flight) {
   std::vector<int> actions;
   for (const sim::PolicyDecision& d : flight.decisions) actions.push_back(d.action);
@@ -67,7 +60,7 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
   app.add_option("--randomize", o->randomize_pct, "randomize masses and servo figures by +-PCT %")
       ->check(CLI::Range(0.0, 50.0));
   app.add_option("--threads", o->threads, "worker threads (default: all cores)")
-      ->check(CLI::Range(0, 256));
+      ->check(CLI::Range(1, 256));
   app.add_flag("--bound", o->bound,
                "also search each case's physical bound (felis plan in the case's robot) and "
                "report the policy's gap to it");
@@ -89,10 +82,10 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
       throw std::runtime_error("--bound-seed needs --bound");
     }
     const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
-    const sim::Policy policy = sim::LoadPolicy(o->policy, params);
+    const sim::Policy policy = LoadPolicyFile(o->policy, params);
     std::vector<sim::Policy> seed_policies;  // loaded before any flying: a bad file fails fast
     for (const std::string& name : o->bound_seed_policies) {
-      seed_policies.push_back(sim::LoadPolicy(name, params));
+      seed_policies.push_back(LoadPolicyFile(name, params));
     }
     const std::vector<sim::PostureDeg> cases = InitialConditions(o->initial, o->seed);
     const int threads = ThreadsOrAllCores(o->threads);
@@ -126,35 +119,40 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
         const sim::PlanResult best =
             sim::PlanDrop(CaseParams(params, *o, case_seed),
                           {cases[i].psi_deg, cases[i].theta_deg, case_seed}, plan);
-        bounds.push_back(best.landing.tilt_deg);
-        gaps.push_back(flights[i].landing.tilt_deg - best.landing.tilt_deg);
+        bounds.push_back(sim::ScoredTiltDeg(best.landing));
+        gaps.push_back(sim::ScoredTiltDeg(flights[i].landing) - bounds.back());
         bound_progress.Update(static_cast<long>(i + 1));
       }
       bound_progress.Finish();
     }
+    // A case that never landed counts as tilt 180 deg in every summary (sim::ScoredTiltDeg),
+    // and in not_landed; its own row shows no tilt.
     std::vector<double> tilts;
-    int on_feet = 0;
+    int on_feet = 0, not_landed = 0;
     nlohmann::json jcases = nlohmann::json::array();
     for (size_t i = 0; i < cases.size(); ++i) {
       const sim::LandingReport& r = flights[i].landing;
-      tilts.push_back(r.tilt_deg);
+      const nlohmann::json landing = LandingJson(r);
+      tilts.push_back(sim::ScoredTiltDeg(r));
       on_feet += r.on_feet ? 1 : 0;
+      not_landed += r.landed ? 0 : 1;
       jcases.push_back({{"psi0_deg", cases[i].psi_deg},
                         {"theta0_deg", cases[i].theta_deg},
-                        {"psi_deg", r.psi_deg},
-                        {"theta_deg", r.theta_deg},
-                        {"tilt_deg", r.tilt_deg},
+                        {"psi_deg", landing["psi_deg"]},
+                        {"theta_deg", landing["theta_deg"]},
+                        {"tilt_deg", landing["tilt_deg"]},
                         {"on_feet", r.on_feet},
                         {"landed", r.landed}});
       if (o->bound) jcases.back()["bound_tilt_deg"] = bounds[i];
     }
     nlohmann::json summary = {{"n", cases.size()},
                               {"on_feet_rate", on_feet / static_cast<double>(cases.size())},
-                              {"median_tilt_deg", Percentile(tilts, 0.5)},
-                              {"p95_tilt_deg", Percentile(tilts, 0.95)}};
+                              {"not_landed", not_landed},
+                              {"median_tilt_deg", sim::Percentile(tilts, 0.5)},
+                              {"p95_tilt_deg", sim::Percentile(tilts, 0.95)}};
     if (o->bound) {
-      summary["median_bound_tilt_deg"] = Percentile(bounds, 0.5);
-      summary["median_gap_deg"] = Percentile(gaps, 0.5);  // median over cases of tilt - bound
+      summary["median_bound_tilt_deg"] = sim::Percentile(bounds, 0.5);
+      summary["median_gap_deg"] = sim::Percentile(gaps, 0.5);  // median over cases of tilt - bound
     }
     if (o->json) {
       std::printf("%s\n", nlohmann::json({{"cases", jcases}, {"summary", summary}}).dump().c_str());
@@ -165,17 +163,28 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
                 o->bound ? "  bound deg" : "");
     for (size_t i = 0; i < cases.size(); ++i) {
       const sim::LandingReport& r = flights[i].landing;
-      std::printf("%10.1f %10.1f | %9.1f %9.1f %9.1f %8s", cases[i].psi_deg, cases[i].theta_deg,
-                  r.psi_deg, r.theta_deg, r.tilt_deg, r.on_feet ? "yes" : "no");
+      if (r.landed) {
+        std::printf("%10.1f %10.1f | %9.1f %9.1f %9.1f %8s", cases[i].psi_deg, cases[i].theta_deg,
+                    r.psi_deg, r.theta_deg, r.tilt_deg, r.on_feet ? "yes" : "no");
+      } else {
+        std::printf("%10.1f %10.1f | %29s %8s", cases[i].psi_deg, cases[i].theta_deg,
+                    "never touched the ground", "no");
+      }
       if (o->bound) std::printf(" %10.1f", bounds[i]);
       std::printf("\n");
     }
     std::printf("n = %zu, on its feet %d (%.0f %%), median tilt %.1f deg, p95 %.1f deg\n",
                 cases.size(), on_feet, 100.0 * on_feet / static_cast<double>(cases.size()),
-                Percentile(tilts, 0.5), Percentile(tilts, 0.95));
+                sim::Percentile(tilts, 0.5), sim::Percentile(tilts, 0.95));
+    if (not_landed > 0) {
+      std::printf(
+          "%d never touched the ground within drop.max_fall_s = %.1f s: counted as tilt "
+          "%.0f deg\n",
+          not_landed, params.drop.max_fall_s, sim::kNotLandedTiltDeg);
+    }
     if (o->bound) {
       std::printf("median bound %.1f deg, median gap to the bound %.1f deg\n",
-                  Percentile(bounds, 0.5), Percentile(gaps, 0.5));
+                  sim::Percentile(bounds, 0.5), sim::Percentile(gaps, 0.5));
     }
     return 0;
   };

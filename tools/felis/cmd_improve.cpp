@@ -2,14 +2,18 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "checkpoint.hpp"
 #include "commands.hpp"
+#include "felis/sim/evaluation.hpp"
 #include "felis/sim/rollout.hpp"
 #include "felis/sim/variation.hpp"
 #include "improve_checkpoint.hpp"
+#include "policy_load.hpp"
 #include "progress.hpp"
 #include "run_control.hpp"
 
@@ -24,8 +28,36 @@ struct ImproveOptions {
   std::string out_dir = "out/improve";
   std::string resume_dir;
   double checkpoint_s = 10.0;
+  bool force = false;
   sim::RolloutConfig cfg;
 };
+
+std::string Text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// Every option that defines the run but its length, as given and as the checkpoint holds it.
+std::vector<ResumeSetting> ResumeSettings(const CLI::App& app, const ImproveOptions& o,
+                                          const ImproveCheckpoint& saved) {
+  auto given = [&app](const char* name) { return app.get_option(name)->count() > 0; };
+  const sim::RolloutConfig& c = o.cfg;
+  const sim::RolloutConfig& m = saved.cfg;
+  const std::string noise = saved.sensor_noise ? "on" : "off";
+  return {
+      {"--policy", given("--policy"), o.policy != saved.source, o.policy, saved.source},
+      {"--drops", given("--drops"), c.drops != m.drops, std::to_string(c.drops),
+       std::to_string(m.drops)},
+      {"--seed", given("--seed"), c.seed != m.seed, std::to_string(c.seed), std::to_string(m.seed)},
+      {"--min-samples", given("--min-samples"), c.min_samples != m.min_samples,
+       std::to_string(c.min_samples), std::to_string(m.min_samples)},
+      {"--margin", given("--margin"), c.margin_deg != m.margin_deg, Text(c.margin_deg),
+       Text(m.margin_deg)},
+      {"--no-mirror", given("--no-mirror"), m.mirror, "", "the mirror on"},
+      {"--noise", given("--noise"), o.noise != noise, o.noise, noise},
+  };
+}
 
 double Median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -67,14 +99,25 @@ Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--threads", o->threads,
                  "worker threads (default: all cores); the result does not depend on it")
-      ->check(CLI::Range(0, 256));
-  app.add_option("--out", o->out_dir, "output directory: policy.qtab, improve.csv, checkpoint")
-      ->capture_default_str();
-  app.add_option("--resume", o->resume_dir, "continue the interrupted run in this directory");
-  app.add_option("--checkpoint-every", o->checkpoint_s, "seconds between checkpoints")
+      ->check(CLI::Range(1, 256));
+  CLI::Option* out = app.add_option("--out", o->out_dir,
+                                    "output directory: policy.qtab, improve.csv, checkpoint; "
+                                    "refused if it holds a run already, unless --force")
+                         ->capture_default_str();
+  app.add_flag("--force", o->force,
+               "overwrite the run that --out holds (its checkpoint, table and drops)");
+  app.add_option("--resume", o->resume_dir,
+                 "continue the interrupted run in this directory, with its checkpoint's "
+                 "settings: only --iterations, --threads and --checkpoint-every may be given "
+                 "anew (others are refused unless equal to the checkpoint's)")
+      ->excludes(out)
+      ->excludes(app.get_option("--force"));
+  app.add_option("--checkpoint-every", o->checkpoint_s,
+                 "seconds between checkpoints (one is written at the start as well, so an "
+                 "interrupted run can always resume)")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 3600.0));
-  return [&common, o, iterations]() {
+  return [&app, &common, o, iterations]() {
     const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
     ImproveCheckpoint meta{o->cfg, o->noise == "on", o->policy};
     meta.cfg.mirror = !o->no_mirror;
@@ -83,12 +126,14 @@ Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
     if (!o->resume_dir.empty()) {
       dir = o->resume_dir;
       meta = LoadImproveMeta(dir);
+      RefuseResumeConflicts(dir, ResumeSettings(app, *o, meta),
+                            "--iterations, --threads and --checkpoint-every");
       // The run's other settings are the checkpoint's; only its length may be raised. The
       // drops of iteration k do not depend on the total, so the result equals a run started
       // with the new total.
       if (iterations->count() > 0) meta.cfg.iterations = o->cfg.iterations;
     } else {
-      start = sim::LoadPolicy(o->policy, params).bytes;  // a bad table fails before any work
+      start = LoadPolicyFile(o->policy, params).bytes;  // a bad table fails before any work
     }
     const bool noise = meta.sensor_noise;
     auto sampler = [](uint64_t seed) { return sim::RandomOrientation(seed); };
@@ -97,7 +142,7 @@ Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
       return noise ? r : sim::WithoutSensorNoise(r);
     };
     if (start.empty()) {  // resuming: the checkpoint's base table (its CRC is checked below)
-      start = sim::LoadPolicy(dir + "/base.qtab", params).bytes;
+      start = LoadPolicyFile(dir + "/base.qtab", params).bytes;
     }
     sim::RolloutImprover improver(params, meta.cfg, std::move(start), sampler, robot);
     if (!o->resume_dir.empty()) {
@@ -110,9 +155,12 @@ Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
       std::fprintf(stderr, "resuming %s at iteration %d, drop %d of %d\n", dir.c_str(),
                    improver.iteration() + 1, improver.drops_done(), meta.cfg.drops);
     }
+    if (o->resume_dir.empty()) PrepareNewRunDirectory(dir, o->force);
     EnsureDirectory(dir);
     const int threads = ThreadsOrAllCores(o->threads);
     InstallStopSignals();
+    // At once, so a run stopped in any way before the first interval is resumable too.
+    SaveImproveCheckpoint(dir, meta, improver);
     const long total = static_cast<long>(meta.cfg.iterations) * meta.cfg.drops;
     Progress progress("improve", total, improver.total_drops_done());
     auto last_save = std::chrono::steady_clock::now();
@@ -124,7 +172,9 @@ Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
       const size_t from =
           fresh ? recent.size() - std::min<size_t>(recent.size(), meta.cfg.drops) : 0;
       std::vector<double> tilts;
-      for (size_t i = from; i < recent.size(); ++i) tilts.push_back(recent[i].landing.tilt_deg);
+      for (size_t i = from; i < recent.size(); ++i) {
+        tilts.push_back(sim::ScoredTiltDeg(recent[i].landing));
+      }
       progress.Update(improver.total_drops_done(),
                       "iteration " + std::to_string(improver.iteration() + (fresh ? 0 : 1)) +
                           ", median tilt " + std::to_string(static_cast<int>(Median(tilts) + 0.5)) +
@@ -152,7 +202,7 @@ Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
       int feet = 0;
       for (int k = 0; k < meta.cfg.drops; ++k) {
         const auto& d = h[static_cast<size_t>(i) * meta.cfg.drops + k];
-        tilts.push_back(d.landing.tilt_deg);
+        tilts.push_back(sim::ScoredTiltDeg(d.landing));
         feet += d.landing.on_feet ? 1 : 0;
       }
       const sim::ImproveStats& s = improver.stats()[i];

@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "felis/sim/planner.hpp"
+#include "landing_json.hpp"
 #include "progress.hpp"
 #include "run_control.hpp"
 
@@ -30,7 +31,7 @@ Runner AddPlanCommand(CLI::App& app, const CommonOptions& common) {
       ->capture_default_str()
       ->check(CLI::Range(0, 10));
   app.add_option("--threads", o->cfg.threads, "worker threads (default: all cores)")
-      ->check(CLI::Range(0, 256));
+      ->check(CLI::Range(1, 256));
   app.add_flag("--json", o->json, "print the result as JSON");
   o->cfg.threads = 0;
   return [&common, o]() {
@@ -45,17 +46,24 @@ Runner AddPlanCommand(CLI::App& app, const CommonOptions& common) {
         });
     if (progress) progress->Finish();
     nlohmann::json seq = r.actions;
+    const nlohmann::json landing = LandingJson(r.landing);  // no tilt when it never landed
     if (o->json) {
       std::printf("%s\n", nlohmann::json({{"psi0_deg", o->psi0_deg},
                                           {"theta0_deg", o->theta0_deg},
                                           {"actions", seq},
-                                          {"psi_deg", r.landing.psi_deg},
-                                          {"theta_deg", r.landing.theta_deg},
-                                          {"tilt_deg", r.landing.tilt_deg},
+                                          {"landed", r.landing.landed},
+                                          {"psi_deg", landing["psi_deg"]},
+                                          {"theta_deg", landing["theta_deg"]},
+                                          {"tilt_deg", landing["tilt_deg"]},
                                           {"on_feet", r.landing.on_feet},
                                           {"evaluations", r.evaluations}})
                               .dump()
                               .c_str());
+    } else if (!r.landing.landed) {
+      std::printf(
+          "none of %ld open-loop sequences from (%.1f, %.1f) deg touched the ground within "
+          "drop.max_fall_s = %.1f s\n",
+          r.evaluations, o->psi0_deg, o->theta0_deg, params.drop.max_fall_s);
     } else {
       std::printf(
           "best of %ld open-loop sequences from (%.1f, %.1f) deg: tilt %.1f deg "
@@ -64,6 +72,7 @@ Runner AddPlanCommand(CLI::App& app, const CommonOptions& common) {
           r.landing.theta_deg, r.landing.on_feet ? "on its feet" : "not on its feet",
           seq.dump().c_str());
     }
+    if (!r.landing.landed) return 2;  // as felis drop: no landing is no answer
     return 0;
   };
 }

@@ -2,9 +2,13 @@
 
 #include <chrono>
 #include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "checkpoint.hpp"
 #include "commands.hpp"
+#include "felis/sim/evaluation.hpp"
 #include "felis/sim/trainer.hpp"
 #include "felis/sim/variation.hpp"
 #include "parse_int.hpp"
@@ -25,8 +29,52 @@ struct TrainOptions {
   std::string noise = "auto";
   std::string prior_action = "centre";
   std::string reward = "landing";
+  bool force = false;
   sim::SarsaConfig cfg;
 };
+
+std::string Text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// Every option that defines the run, as given and as the checkpoint holds it. Given with
+// another value on --resume, it would be ignored: RefuseResumeConflicts refuses it instead.
+std::vector<ResumeSetting> ResumeSettings(const CLI::App& app, const TrainOptions& o,
+                                          const CheckpointMeta& saved, int prior_action,
+                                          bool noise) {
+  const sim::SarsaConfig& c = o.cfg;
+  const sim::SarsaConfig& m = saved.cfg;
+  auto given = [&app](const char* name) { return app.get_option(name)->count() > 0; };
+  auto number = [&](const char* name, double got, double had) {
+    return ResumeSetting{name, given(name), got != had, Text(got), Text(had)};
+  };
+  auto flag = [&](const char* name, bool had) {
+    return ResumeSetting{name, given(name), !had, "", had ? "it on" : "it off"};
+  };
+  auto on_off = [](bool v) { return std::string(v ? "on" : "off"); };
+  return {
+      number("--episodes", o.episodes, m.episodes),
+      ResumeSetting{"--seed", given("--seed"), o.seed != m.seed, std::to_string(o.seed),
+                    std::to_string(m.seed)},
+      number("--alpha", c.alpha, m.alpha),
+      number("--gamma", c.gamma, m.gamma),
+      number("--lambda", c.lambda, m.lambda),
+      flag("--expected", m.expected),
+      flag("--mirror", m.mirror),
+      number("--epsilon-start", c.epsilon_start, m.epsilon_start),
+      number("--epsilon-end", c.epsilon_end, m.epsilon_end),
+      number("--q-init", c.q_init, m.q_init),
+      number("--batch", c.batch, m.batch),
+      ResumeSetting{"--reward", given("--reward"), sim::RewardFromName(o.reward) != m.reward,
+                    o.reward, sim::RewardName(m.reward)},
+      ResumeSetting{"--prior-action", given("--prior-action"), prior_action != m.prior_action,
+                    o.prior_action, std::to_string(m.prior_action)},
+      ResumeSetting{"--noise", given("--noise"), noise != saved.sensor_noise, o.noise,
+                    on_off(saved.sensor_noise)},
+  };
+}
 
 int ParsePriorAction(const std::string& text, int num_actions) {
   if (text == "centre") return num_actions / 2;
@@ -66,11 +114,14 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
   app.add_option("--threads", o->threads,
                  "worker threads (default: all cores); the result "
                  "does not depend on it")
-      ->check(CLI::Range(0, 256));
-  app.add_option("--out", o->out_dir,
-                 "output directory: policy.qtab, learning.csv, checkpoint "
-                 "(extended default: out/train-extended)")
-      ->capture_default_str();
+      ->check(CLI::Range(1, 256));
+  CLI::Option* out =
+      app.add_option("--out", o->out_dir,
+                     "output directory: policy.qtab, learning.csv, checkpoint (extended default: "
+                     "out/train-extended); refused if it holds a run already, unless --force")
+          ->capture_default_str();
+  app.add_flag("--force", o->force,
+               "overwrite the run that --out holds (its checkpoint, table and curves)");
   app.add_option("--alpha", o->cfg.alpha, "Sarsa step size")
       ->capture_default_str()
       ->check(CLI::Range(1e-6, 1.0));
@@ -118,17 +169,33 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
                  "--threads)")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
-  app.add_option("--resume", o->resume_dir, "continue the interrupted run in this directory");
-  app.add_option("--checkpoint-every", o->checkpoint_s, "seconds between checkpoints")
+  app.add_option("--resume", o->resume_dir,
+                 "continue the interrupted run in this directory, with its checkpoint's "
+                 "settings: only --threads and --checkpoint-every may be given anew (others "
+                 "are refused unless equal to the checkpoint's)")
+      ->excludes(out)
+      ->excludes(app.get_option("--force"));
+  app.add_option("--checkpoint-every", o->checkpoint_s,
+                 "seconds between checkpoints (one is written at the start as well, so an "
+                 "interrupted run can always resume)")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 3600.0));
-  return [&common, o]() {
+  return [&app, &common, o]() {
     const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
+    const bool resuming = !o->resume_dir.empty();
+    // A checkpoint's mode fixes the table's shape: --mode may be left out on --resume, and a
+    // different one is refused before the table is read.
+    const bool mode_given = app.get_option("--mode")->count() > 0;
+    const std::string mode = resuming ? LoadCheckpointMode(o->resume_dir) : o->mode;
+    if (resuming) {
+      RefuseResumeConflicts(o->resume_dir, {{"--mode", mode_given, o->mode != mode, o->mode, mode}},
+                            "--threads and --checkpoint-every");
+    }
     sim::SarsaConfig cfg = o->cfg;
     cfg.seed = o->seed;
     cfg.reward = sim::RewardFromName(o->reward);
     if (o->episodes > 0) cfg.episodes = o->episodes;
-    const bool extended = o->mode == "extended";
+    const bool extended = mode == "extended";
     cfg.prior_action = ParsePriorAction(o->prior_action, params.ActionCount());
     const bool noise = o->noise == "auto" ? extended : o->noise == "on";
     const fw::StateSpace space = extended ? sim::ExtendedStateSpace() : fw::PaperStateSpace();
@@ -145,29 +212,33 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
     if (extended && dir == "out/train-paper") dir = "out/train-extended";
     sim::Trainer trainer(params, cfg, space, sampler, make_params_sampler(noise));
     bool run_noise = noise;
-    if (!o->resume_dir.empty()) {
+    if (resuming) {
       dir = o->resume_dir;
       sim::QFunction q = trainer.q();
       std::vector<sim::EpisodeResult> history;
       const CheckpointMeta meta = LoadCheckpoint(dir, &q, &history);
-      if (meta.mode != o->mode) {
-        throw std::runtime_error(dir + ": checkpoint is of mode " + meta.mode);
-      }
+      TrainOptions given = *o;
+      given.episodes = cfg.episodes;
+      RefuseResumeConflicts(dir, ResumeSettings(app, given, meta, cfg.prior_action, noise),
+                            "--threads and --checkpoint-every");
       run_noise = meta.sensor_noise;
       trainer = sim::Trainer(params, meta.cfg, space, sampler, make_params_sampler(run_noise));
       trainer.Restore(std::move(q), std::move(history));
       std::fprintf(stderr, "resuming %s at episode %d of %d\n", dir.c_str(), meta.episodes_done,
                    meta.cfg.episodes);
     }
+    if (!resuming) PrepareNewRunDirectory(dir, o->force);
     EnsureDirectory(dir);
     const int threads = ThreadsOrAllCores(o->threads);
     InstallStopSignals();
-    const CheckpointMeta meta{o->mode, trainer.config(), run_noise, 0};
+    const CheckpointMeta meta{mode, trainer.config(), run_noise, 0};
     auto save = [&]() {
       CheckpointMeta m = meta;
       m.episodes_done = trainer.episodes_done();
       SaveCheckpoint(dir, m, trainer.q(), trainer.history());
     };
+    // At once, so a run stopped in any way before the first interval is resumable too.
+    save();
     Progress progress("train", trainer.config().episodes, trainer.episodes_done());
     auto last_save = std::chrono::steady_clock::now();
     while (!trainer.finished() && !StopRequested()) {
@@ -175,7 +246,7 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
       const auto& h = trainer.history();
       double recent = 0;
       const size_t k = std::min<size_t>(h.size(), 100);
-      for (size_t i = h.size() - k; i < h.size(); ++i) recent += h[i].landing.tilt_deg;
+      for (size_t i = h.size() - k; i < h.size(); ++i) recent += sim::ScoredTiltDeg(h[i].landing);
       progress.Update(trainer.episodes_done(),
                       "tilt(last 100) " +
                           std::to_string(static_cast<int>(recent / static_cast<double>(k))) +
@@ -192,7 +263,7 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
       std::fprintf(stderr,
                    "interrupted at episode %d: checkpoint saved; continue with "
                    "felis train --mode %s --resume %s\n",
-                   trainer.episodes_done(), o->mode.c_str(), dir.c_str());
+                   trainer.episodes_done(), mode.c_str(), dir.c_str());
       return 130;
     }
     const std::vector<uint8_t> table = trainer.ExportTable();

@@ -199,7 +199,7 @@ json LoadLearningJson(const std::string& csv_path, const std::string& name) {
     throw std::runtime_error(csv_path + ": no column " + key);
   };
   const int c_reward = col("reward"), c_tilt = col("tilt_deg"), c_feet = col("on_feet"),
-            c_eps = col("epsilon");
+            c_eps = col("epsilon"), c_landed = col("landed");
   std::vector<std::array<double, 4>> rows;  // reward, tilt, on_feet, epsilon
   for (int n = 2; std::getline(in, line); ++n) {
     if (line.empty()) continue;
@@ -209,7 +209,9 @@ json LoadLearningJson(const std::string& csv_path, const std::string& name) {
       v.push_back(std::strtod(cell.c_str(), nullptr));
     if (v.size() < header.size())
       throw std::runtime_error(csv_path + ":" + std::to_string(n) + ": too few columns");
-    rows.push_back({v[c_reward], v[c_tilt], v[c_feet], v[c_eps]});
+    // An episode that never landed has no tilt (its row holds 0): it counts as the worst.
+    const double tilt = v[c_landed] != 0 ? v[c_tilt] : sim::kNotLandedTiltDeg;
+    rows.push_back({v[c_reward], tilt, v[c_feet], v[c_eps]});
   }
   const size_t bin = std::max<size_t>(1, (rows.size() + 399) / 400);
   json out = {{"name", name},

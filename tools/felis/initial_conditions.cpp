@@ -2,12 +2,12 @@
 #include "initial_conditions.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <random>
 #include <sstream>
 #include <stdexcept>
 
 #include "felis/sim/evaluation.hpp"
+#include "felis/sim/file_read.hpp"
 #include "felis/sim/sarsa.hpp"
 #include "felis/sim/variation.hpp"
 #include "parse_int.hpp"
@@ -45,10 +45,15 @@ std::vector<sim::PostureDeg> InitialConditions(const std::string& spec, uint64_t
       out.push_back({psi * 180.0 / M_PI, theta * 180.0 / M_PI});
     }
   } else {
-    std::ifstream in(spec);
-    if (!in)
-      throw std::invalid_argument("--initial " + spec +
-                                  ": not grid, random:N, sphere:N or a readable file");
+    std::string text;
+    try {
+      text = sim::ReadWholeFile(spec, "initial conditions");
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(std::string("--initial: not grid, random:N, sphere:N or a "
+                                              "readable file: ") +
+                                  e.what());
+    }
+    std::istringstream in(text);
     std::string line;
     for (int n = 1; std::getline(in, line); ++n) {
       const auto hash = line.find('#');
@@ -57,8 +62,9 @@ std::vector<sim::PostureDeg> InitialConditions(const std::string& spec, uint64_t
       double psi = 0, theta = 0;
       char comma = 0, extra = 0;
       std::istringstream ss(line);
-      if (!(ss >> psi >> comma >> theta) || comma != ',' || (ss >> extra) || std::fabs(psi) > 180 ||
-          std::fabs(theta) > 90) {
+      // !(|x| <= limit) also refuses NaN, which compares false with everything.
+      if (!(ss >> psi >> comma >> theta) || comma != ',' || (ss >> extra) ||
+          !(std::fabs(psi) <= 180) || !(std::fabs(theta) <= 90)) {
         throw std::invalid_argument(
             spec + ":" + std::to_string(n) +
             ": expected psi_deg,theta_deg with |psi| <= 180, |theta| <= 90");

@@ -4,6 +4,7 @@
 #include <exception>
 #include <map>
 
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "felis/sim/robot_params.hpp"
 
@@ -12,6 +13,7 @@ int main(int argc, char** argv) {
       "felis: a cat-inspired robot that rights itself in free fall (Bullet plant, "
       "fixed-point firmware, Sarsa)"};
   app.require_subcommand(1);
+  app.fallthrough();  // `felis params --check --robot FILE` reads as `felis --robot FILE ...`
   felis::tools::CommonOptions common;
   common.robot_params_path = felis::sim::DefaultRobotParamsPath();
   app.add_option("--robot", common.robot_params_path, "robot parameter file (JSON)")
@@ -39,6 +41,7 @@ int main(int argc, char** argv) {
   CLI::App* params =
       app.add_subcommand("params", "print the robot parameter schema or check a file");
   add(params, felis::tools::AddParamsCommand(*params, common));
+  felis::tools::AddValueChecks(app);  // last: it checks every option declared above
 
   try {
     app.parse(argc, argv);

@@ -9,6 +9,8 @@ namespace felis::tools {
 
 // True and *out set when all of `text` is a decimal integer that fits a long.
 inline bool ParseWholeLong(const std::string& text, long* out) {
+  // std::stol would also take leading blanks and a '+'.
+  if (text.empty() || !(text[0] == '-' || (text[0] >= '0' && text[0] <= '9'))) return false;
   size_t used = 0;
   try {
     *out = std::stol(text, &used);

@@ -176,7 +176,8 @@ function renderTable() {
   foot.append(el('td', { colspan: 2 }, 'on its feet'));
   for (const p of pols) {
     if (!p.available) { foot.append(el('td', { colspan: 4, class: 'na first-of-group' }, '')); continue; }
-    const tilts = p.cases.map((c) => c.tilt_deg).sort((a, b) => a - b);
+    // A case that never landed has no tilt: the median counts it as the worst, 180 deg.
+    const tilts = p.cases.map((c) => (c.landed ? c.tilt_deg : 180)).sort((a, b) => a - b);
     const med = tilts.length % 2 ? tilts[(tilts.length - 1) / 2] : (tilts[tilts.length / 2 - 1] + tilts[tilts.length / 2]) / 2;
     foot.append(el('td', { colspan: 4, class: 'first-of-group' }, `${p.on_feet} / ${p.cases.length}, median tilt ${deg(med)}`));
   }

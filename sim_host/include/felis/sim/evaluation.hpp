@@ -22,6 +22,16 @@ using CaseRobot = std::function<RobotParams(uint64_t case_seed)>;
 // see the same robot as case i (felis eval --bound) uses.
 uint64_t CaseSeed(uint64_t seed, size_t case_index);
 
+// The tilt a summary (a median, a mean, a progress line) counts for a landing. A fall that never
+// touched the ground within drop.max_fall_s has no tilt; counting the 0 of its empty report
+// would make it the best result, so it counts as the worst one, upside down (and it is never
+// on its feet). Per-case output shows no tilt for it (landed: false).
+inline constexpr double kNotLandedTiltDeg = 180.0;
+double ScoredTiltDeg(const LandingReport& landing);
+
+// The q-quantile (0..1) of v, linear between order statistics; 0 for an empty v.
+double Percentile(std::vector<double> v, double q);
+
 // Case i flies with seed CaseSeed(seed, i) on `threads` threads; on_case_done runs
 // serialized after each case (progress).
 std::vector<Flight> FlyCases(const std::vector<PostureDeg>& cases, uint64_t seed,

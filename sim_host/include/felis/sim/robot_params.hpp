@@ -83,10 +83,21 @@ struct RobotParams {
   }
 };
 
+// A value given on the command line for one key (felis drop --height): it replaces the file's
+// and is checked as the file's own value is; errors then name the options with the file.
+struct ParamOverride {
+  std::string key;  // "drop.height_m"
+  double value;
+  std::string option;  // "--height"
+};
+
 // Loads and validates a parameter file. Every key is required; unknown keys (except ones
-// starting with '_', which are comments) are rejected to catch typos.
-RobotParams LoadRobotParams(const std::string& path);
-RobotParams ParseRobotParams(const std::string& json_text, const std::string& origin);
+// starting with '_', which are comments) are rejected to catch typos, and so is a key given
+// twice. Errors (ParamError) name the file, the key and the fault.
+RobotParams LoadRobotParams(const std::string& path,
+                            const std::vector<ParamOverride>& overrides = {});
+RobotParams ParseRobotParams(const std::string& json_text, const std::string& origin,
+                             const std::vector<ParamOverride>& overrides = {});
 
 // The defaults (identical to the committed config/robot.json; a test checks that).
 RobotParams DefaultRobotParams();
