@@ -19,6 +19,7 @@ add_library(felis_warnings INTERFACE)
 target_compile_options(felis_warnings INTERFACE -Wall -Wextra -Werror -Wshadow -Wconversion
                        -Wno-sign-conversion)
 
+include(cmake/felis_require.cmake)  # FELIS_REQUIRE_ALL, felis_require()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(FELIS_CONFIG_DIR ${CMAKE_SOURCE_DIR}/config)
 

@@ -1,7 +1,13 @@
 # SPDX-License-Identifier: MIT
 # The MuJoCo copy of the robot (Debian libmujoco-dev 2.2.2; its CMake config needs libqhull-dev):
 # an independent physics engine for cross-engine tests and benchmarks, host only.
-find_package(mujoco REQUIRED)
+find_package(mujoco QUIET)
+felis_require(mujoco_FOUND "MuJoCo (its CMake config, with the qhull and OpenGL it asks for)"
+              "libmujoco-dev libqhull-dev libopengl-dev libglx-dev libgl-dev"
+              "the MuJoCo cross-engine tests (label mujoco) and the plant benchmark")
+if(NOT mujoco_FOUND)
+  return()
+endif()
 
 add_library(felis_mujoco STATIC
   src/mjcf.cpp

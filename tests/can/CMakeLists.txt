@@ -14,7 +14,12 @@ gtest_discover_tests(can_codec_test PROPERTIES LABELS can)
 # --- libFuzzer target: built directly with clang-14 (the host build may be GCC) -------------
 set(FELIS_CAN_FUZZ_SECONDS 20 CACHE STRING "Seconds the can_codec_fuzz ctest runs the fuzzer")
 find_program(FELIS_CLANGXX_14 clang++-14)
-if(FELIS_CLANGXX_14)
+felis_require(FELIS_CLANGXX_14 "clang++-14" "clang-14" "the codec fuzzer (can_codec_fuzz)")
+# -fsanitize=fuzzer links this runtime: without it the fuzzer would fail only at build time.
+file(GLOB FELIS_FUZZER_RT /usr/lib/llvm-14/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a)
+felis_require(FELIS_FUZZER_RT "clang-14's libFuzzer runtime" "libclang-rt-14-dev"
+              "the codec fuzzer (can_codec_fuzz)")
+if(FELIS_CLANGXX_14 AND FELIS_FUZZER_RT)
   set(codec_dir ${PROJECT_SOURCE_DIR}/firmware/can)
   set(fuzz_sources
     ${CMAKE_CURRENT_SOURCE_DIR}/codec_fuzz.cpp ${codec_dir}/src/decoder.cpp
@@ -34,12 +39,13 @@ if(FELIS_CLANGXX_14)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh ${fuzz_bin} ${FELIS_CAN_FUZZ_SECONDS}
                    ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
   set_tests_properties(can_codec_fuzz PROPERTIES LABELS "can;fuzz" TIMEOUT 120)
-else()
-  message(STATUS "clang++-14 not found: can_codec_fuzz is not built")
 endif()
 
 # --- the codec must build for Cortex-M3 with no float helpers and no allocation -------------
 find_program(FELIS_ARM_GXX arm-none-eabi-g++)
+felis_require(FELIS_ARM_GXX "arm-none-eabi-g++"
+              "gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib"
+              "the codec's Cortex-M3 build check (can_codec_cortexm3_build)")
 if(FELIS_ARM_GXX)
   add_test(NAME can_codec_cortexm3_build
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_cortexm_build.sh ${FELIS_ARM_GXX}
@@ -48,12 +54,29 @@ if(FELIS_ARM_GXX)
 endif()
 
 # --- hal/socketcan parts that need no kernel CAN, and the candump log readers --------------
-if(TARGET felis_hal_socketcan)
-  add_executable(can_socketcan_host_test socketcan_host_test.cpp)
-  target_link_libraries(can_socketcan_host_test PRIVATE felis_hal_socketcan felis_warnings
-                        GTest::gtest_main)
-  gtest_discover_tests(can_socketcan_host_test PROPERTIES LABELS can)
+if(NOT TARGET felis_hal_socketcan)
+  # Not a missing package: the backend is part of this tree (hal/socketcan).
+  if(FELIS_REQUIRE_ALL)
+    message(FATAL_ERROR "tests/can: the SocketCAN backend (target felis_hal_socketcan) is not in "
+                        "this build: its host tests and the candump log readers would be lost")
+  endif()
+  message(WARNING "no felis_hal_socketcan: the SocketCAN host tests and the candump log readers "
+                  "left out (FELIS_REQUIRE_ALL=OFF)")
+  return()
+endif()
+add_executable(can_socketcan_host_test socketcan_host_test.cpp)
+target_link_libraries(can_socketcan_host_test PRIVATE felis_hal_socketcan felis_warnings
+                      GTest::gtest_main)
+gtest_discover_tests(can_socketcan_host_test PROPERTIES LABELS can)
 
+# check_logs.py reads the logs with python-can, converts them with can-utils' log2asc and
+# decodes them with canmatrix's DBC reader (a step it skips where canmatrix is missing).
+find_program(FELIS_LOG2ASC log2asc)
+felis_require(FELIS_LOG2ASC "log2asc" "can-utils" "the candump log readers (can_log_readers)")
+felis_require_python_modules(FELIS_PY_CAN can canmatrix.formats)
+felis_require(FELIS_PY_CAN "the python3 modules can and canmatrix" "python3-can python3-canmatrix"
+              "the candump log readers (can_log_readers)")
+if(FELIS_LOG2ASC AND FELIS_PY_CAN)
   add_executable(can_log_writer can_log_writer.cpp)
   target_link_libraries(can_log_writer PRIVATE felis_hal_socketcan felis_warnings)
   set(log_file ${CMAKE_CURRENT_BINARY_DIR}/readers/sweep.log)

@@ -37,6 +37,18 @@ t() { date +%s.%N; }
 el() { awk -v a="$1" -v b="$(t)" 'BEGIN{printf "%.1f", b-a}'; }
 fail() { echo "HIL FAIL: $*"; exit 1; }
 
+# A test binary prints "NOTE <check> not tested: <why>" for a check it cannot run here (the
+# iface down/up check without root). The rest passed, but the whole must not count as passed:
+# exit 77, which ctest reports as skipped (SKIP_RETURN_CODE in tests/hil/CMakeLists.txt).
+report_untested() {
+  local notes
+  notes=$(grep -E '^NOTE .*not tested' "$1" || true)
+  [ -z "$notes" ] && return 0
+  echo "$notes"
+  echo "HIL SKIPPED: the checks above did not run; every other check passed ($2)"
+  exit 77
+}
+
 check_logs() {
   local n=0
   for log in "$OUT"/*.log; do
@@ -63,9 +75,17 @@ if [ "$host_vcan" = 1 ]; then
   for b in ${AUX[@]+"${AUX[@]}"}; do cp "$b" "$WORK/aux/"; done
   export FELIS_HIL_AUX=$WORK/aux
   rc=0
-  for b in "$@"; do "$b" --iface vcan0 --log-dir "$OUT" || rc=$?; done
+  : > "$WORK/host-output.log"
+  for b in "$@"; do
+    set +e
+    "$b" --iface vcan0 --log-dir "$OUT" 2>&1 | tee -a "$WORK/host-output.log"
+    r=${PIPESTATUS[0]}
+    set -e
+    [ "$r" = 0 ] || rc=$r
+  done
   [ "$rc" = 0 ] || fail "test binaries exit $rc on host vcan0"
   check_logs
+  report_untested "$WORK/host-output.log" "host vcan0"
   echo "HIL PASS (host vcan0)"; exit 0
 fi
 
@@ -180,6 +200,7 @@ awk -v out="$OUT" '/^FELIS_FILE_BEGIN /{f=out "/" $2; printf "" > f; next}
   /^FELIS_FILE_END/{close(f); f=""; next} f!=""{print >> f}' "$WORK/console.log"
 if [ "$qrc" = 1 ] && grep -q '^rc=0' "$WORK/result.txt" && grep -q '^VCAN_RESULT rc=0' "$WORK/console.log"; then
   check_logs
+  report_untested "$WORK/console.log" "QEMU VM, kernel $KVER"
   echo "HIL PASS (QEMU VM, kernel $KVER)"; exit 0
 fi
 fail "in-VM tests failed (qemu exit $qrc, want 1 = qemu_exit 0)"

@@ -23,9 +23,15 @@ add_test(NAME felis_input_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:fel
 set_tests_properties(felis_input_cli PROPERTIES LABELS "sim;cli" TIMEOUT 300)
 
 # ---- MuJoCo cross-engine tests (owner: mj; tests/sim/mujoco builds test_cross_engine.cpp) ----
+# felis_mujoco is absent only with FELIS_REQUIRE_ALL=OFF, whose configure warned.
 if(TARGET felis_mujoco)
   add_subdirectory(mujoco)
 endif()
+
+# The committed extended policy on the README's random:50 set (about 6 s on one core).
+add_test(NAME felis_extended_random50 COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/extended_random50.cmake)
+set_tests_properties(felis_extended_random50 PROPERTIES LABELS "sim" TIMEOUT 300)
 
 add_test(NAME felis_train_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/train

@@ -5,11 +5,32 @@ target_include_directories(test_tools PRIVATE ${CMAKE_SOURCE_DIR}/tools/felis)
 target_link_libraries(test_tools PRIVATE GTest::gtest_main felis_warnings)
 gtest_discover_tests(test_tools DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "tools")
 
+# A missing test dependency stops the default configure (cmake/felis_require.cmake).
+add_test(NAME felis_configure_requires_all
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/configure-require
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/configure_require.cmake)
+set_tests_properties(felis_configure_requires_all PROPERTIES LABELS "tools" TIMEOUT 180)
+
 # The demo report (felis demo): its data equal the run's, and the page works in headless
 # Chromium. Needs node, Debian's chromium and `npm ci` in tools/report (tools/setup-debian.sh).
-find_program(FELIS_NODE node REQUIRED)
+find_program(FELIS_NODE node)
+felis_require(FELIS_NODE "node" "nodejs" "the demo report tests (label demo)")
+find_program(FELIS_CHROMIUM NAMES chromium PATHS /usr/bin NO_DEFAULT_PATH)
+felis_require(FELIS_CHROMIUM "/usr/bin/chromium" "chromium" "the demo report tests (label demo)")
 set(report_dir ${CMAKE_SOURCE_DIR}/tools/report)
 set(policies_dir ${CMAKE_SOURCE_DIR}/config/policies)
+# three (inlined into the page) and playwright-core come from npm, not from a Debian package.
+if(EXISTS ${report_dir}/node_modules/three/package.json AND
+   EXISTS ${report_dir}/node_modules/playwright-core/package.json)
+  set(FELIS_REPORT_NPM TRUE)
+endif()
+felis_require_remedy(FELIS_REPORT_NPM "tools/report/node_modules (three, playwright-core)"
+                     "run `npm ci` in tools/report (tools/setup-debian.sh does)"
+                     "the demo report tests (label demo)")
+if(NOT (FELIS_NODE AND FELIS_CHROMIUM AND FELIS_REPORT_NPM))
+  return()
+endif()
 
 add_test(NAME felis_demo_data
          COMMAND ${FELIS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/report_data_test.mjs

@@ -15,7 +15,10 @@ add_executable(felis_fw_tick_count tick_count.cpp)
 target_link_libraries(felis_fw_tick_count PRIVATE felis_fw_bench_fixture felis_fw_test_support
                                                   felis_warnings)
 # valgrind cannot run sanitized binaries: the callgrind smoke run is for plain builds only.
-find_program(FELIS_VALGRIND valgrind)
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  find_program(FELIS_VALGRIND valgrind)
+  felis_require(FELIS_VALGRIND "valgrind" "valgrind" "the callgrind smoke run (fw.bench.callgrind)")
+endif()
 if(FELIS_VALGRIND AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   add_test(NAME fw.bench.callgrind
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/callgrind_ticks.sh
