@@ -23,12 +23,13 @@ add_library(felis_sim STATIC
   src/rollout.cpp
   src/planner.cpp
   src/variation.cpp
-  src/evaluation.cpp)
+  src/evaluation.cpp
+  src/bus_model.cpp)
 target_include_directories(felis_sim PUBLIC include)
 target_compile_definitions(felis_sim PRIVATE FELIS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(felis_sim
-  PUBLIC Eigen3::Eigen felis_hal felis_hal_sim felis_firmware
-  PRIVATE felis_hal_socketcan PkgConfig::BULLET64 nlohmann_json::nlohmann_json felis_warnings Threads::Threads)
+  PUBLIC Eigen3::Eigen felis_hal felis_hal_sim felis_hal_canbus felis_firmware
+  PRIVATE PkgConfig::BULLET64 nlohmann_json::nlohmann_json felis_warnings Threads::Threads)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/CMakeLists.txt)
   add_subdirectory(mujoco)  # felis_mujoco: the MuJoCo copy for cross-engine tests (owner: mj)

@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
 # Only these targets build under the sanitizers: the Bullet-based tests take minutes there.
-asan_targets=(felis_fw_tests felis_fw_noalloc_test can_codec_test can_socketcan_host_test
+asan_targets=(felis_fw_tests felis_fw_noalloc_test can_codec_test can_board_test can_socketcan_host_test
               can_log_writer)
 for preset in host host-asan cortex-m4 cortex-m3; do
   if ! grep -q "\"name\": \"$preset\"" CMakePresets.json; then continue; fi

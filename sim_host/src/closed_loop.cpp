@@ -3,10 +3,10 @@
 
 #include <stdexcept>
 
+#include "felis/hal/canbus/can_board.hpp"
 #include "felis/hal/runner.hpp"
 #include "felis/hal/sim/sim_board.hpp"
-#include "felis/hal/socketcan/board.hpp"
-#include "felis/hal/socketcan/bus_model.hpp"
+#include "felis/sim/bus_model.hpp"
 
 namespace felis::sim {
 
@@ -25,24 +25,24 @@ Flight FlyClosedLoop(const RobotParams& params, const DropSetup& setup, const Po
   const uint32_t period_us = 1000000u / static_cast<uint32_t>(params.imu.rate_hz);
   const uint32_t policy_ticks = controller.config().policy_period_ticks;
   // Servo feedback and commands cross the same MIT encode -> frame -> decode path as on the
-  // CAN bus (hal/socketcan/README.md, "Lockstep"), so `felis plant --can --lockstep` against
+  // CAN bus (docs/can.md, "Lockstep"), so `felis plant --can --lockstep` against
   // felis-fw lands bit for bit like this loop.
-  const hal::socketcan::BoardConfig bus;
+  const hal::canbus::CanBoardConfig bus;
   for (uint32_t tick = 0; !plant.done(); ++tick) {
     const uint32_t now_us = tick * period_us;
     board.SetTimeUs(now_us);
     fw::ImuSample imu;
     for (int i = 0; i < 3; ++i) {
-      imu.gyro_raw[i] = hal::socketcan::ImuRawViaBus(plant.imu().gyro[i]);
-      imu.accel_raw[i] = hal::socketcan::ImuRawViaBus(plant.imu().accel[i]);
+      imu.gyro_raw[i] = ImuRawViaBus(plant.imu().gyro[i]);
+      imu.accel_raw[i] = ImuRawViaBus(plant.imu().accel[i]);
     }
     imu.timestamp_us = now_us;
     board.PushImu(imu);
     for (int j = 0; j < fw::kNumServos; ++j) {
       const ServoFeedback fb = plant.servo_feedback(j);
       // The plant models no servo torque sensing: the reply carries 0 N m, as the CAN peer's.
-      const fw::ServoFeedback via_bus = hal::socketcan::FeedbackViaBus(
-          bus.motors[j], fb.angle_rad, fb.velocity_rad_s, 0.0, now_us);
+      const fw::ServoFeedback via_bus =
+          FeedbackViaBus(bus.motors[j], fb.angle_rad, fb.velocity_rad_s, 0.0, now_us);
       // Exact round trip: a binary angle and a Q16 are both exactly representable doubles.
       board.PushServoFeedback(j, hal::sim::SimBoard::RadFromAngle(via_bus.angle),
                               via_bus.velocity_rad_s.raw() / 65536.0, now_us);
@@ -51,8 +51,7 @@ Flight FlyClosedLoop(const RobotParams& params, const DropSetup& setup, const Po
     for (int j = 0; j < fw::kNumServos; ++j) {
       fw::ServoCommand cmd;
       if (board.TakeCommand(j, &cmd))
-        plant.SetServoCommand(
-            j, hal::socketcan::CommandViaBus(bus.motors[j], cmd, bus.kd_velocity_unm_s_per_rad));
+        plant.SetServoCommand(j, CommandViaBus(bus.motors[j], cmd, bus.kd_velocity_unm_s_per_rad));
     }
     if (out.telemetry.phase == fw::Phase::kFalling &&
         (tick - controller.release_tick()) % policy_ticks == 0) {

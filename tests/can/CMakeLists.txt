@@ -2,14 +2,14 @@
 # CAN codec tests: unit tests, a bounded libFuzzer run (clang-14), the codec's arm-none-eabi
 # build (no float helpers, no allocation), and the candump log readers (python-can, log2asc).
 
-# firmware/CMakeLists.txt adds firmware/can once the firmware core lands; until then pull it in.
-if(NOT TARGET felis_can_codec)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/firmware/can ${PROJECT_BINARY_DIR}/firmware/can)
-endif()
-
 add_executable(can_codec_test codec_mit_test.cpp codec_messages_test.cpp)
 target_link_libraries(can_codec_test PRIVATE felis_can_codec felis_warnings GTest::gtest_main)
 gtest_discover_tests(can_codec_test PROPERTIES LABELS can)
+
+# The portable CAN board (hal/canbus) over an in-memory frame port.
+add_executable(can_board_test can_board_test.cpp)
+target_link_libraries(can_board_test PRIVATE felis_hal_canbus felis_warnings GTest::gtest_main)
+gtest_discover_tests(can_board_test PROPERTIES LABELS can)
 
 # --- libFuzzer target: built directly with clang-14 (the host build may be GCC) -------------
 set(FELIS_CAN_FUZZ_SECONDS 20 CACHE STRING "Seconds the can_codec_fuzz ctest runs the fuzzer")

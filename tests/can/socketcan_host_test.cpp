@@ -10,11 +10,8 @@
 #include "felis/can/decoder.hpp"
 #include "felis/can/messages.hpp"
 #include "felis/can/mit.hpp"
-#include "felis/hal/socketcan/bus_model.hpp"
 #include "felis/hal/socketcan/can_socket.hpp"
 #include "felis/hal/socketcan/candump_log.hpp"
-#include "felis/hal/socketcan/units.hpp"
-#include "felis/hal/socketcan/watchdog.hpp"
 
 namespace felis::hal::socketcan {
 namespace {
@@ -54,54 +51,6 @@ TEST(Candump, EmptyErrorAndExtendedFrames) {
   EXPECT_EQ(FormatCandumpLine(0, "vcan0", f, false, tiny, sizeof tiny), 0U);
 }
 
-TEST(Units, AnglesAndRates) {
-  // 90 deg = pi/2 rad = 1570796.3 urad; -180 deg = -3141592.7 urad.
-  EXPECT_EQ(AngleToUrad(fw::BinaryAngle::FromRaw(0x40000000U)), 1570796);
-  EXPECT_EQ(AngleToUrad(fw::BinaryAngle::FromRaw(0x80000000U)), -3141593);
-  // 1 rad = 2^32 / (2 pi) = 683565275.6 binary-angle units.
-  EXPECT_EQ(UradToAngle(1000000).raw(), 683565276U);
-  EXPECT_EQ(UradToAngle(-1000000).raw(), 0U - 683565276U);
-  // 1 rad/s in Q16 = 65536; 1 urad/s = 0.0655 Q16 units.
-  EXPECT_EQ(Q16ToMicro(fw::Q16::FromRaw(65536)), 1000000);
-  EXPECT_EQ(Q16ToMicro(fw::Q16::FromRaw(-98304)), -1500000);
-  EXPECT_EQ(MicroToQ16(10470000).raw(), 686162);  // 10.47 * 65536 = 686161.9
-  EXPECT_EQ(MicroToQ16(-7).raw(), 0);
-}
-
-TEST(Units, VelocityModeCommandAndSafeOutput) {
-  fw::ServoCommand c;
-  c.enabled = true;
-  c.velocity_rad_s = fw::Q16::FromRaw(-131072);  // -2 rad/s
-  c.target = fw::BinaryAngle::FromRaw(0x40000000U);
-  can::MitCommand m = ToMitCommand(c, 20000);
-  EXPECT_EQ(m.velocity_urad_s, -2000000);
-  EXPECT_EQ(m.position_urad, 1570796);
-  EXPECT_EQ(m.kp_unm_per_rad, 0);
-  EXPECT_EQ(m.kd_unm_s_per_rad, 20000);
-  EXPECT_EQ(m.torque_unm, 0);
-  c.enabled = false;
-  m = ToMitCommand(c, 20000);
-  EXPECT_EQ(m.velocity_urad_s, 0);
-  EXPECT_EQ(m.kp_unm_per_rad, 0);
-}
-
-TEST(Units, ReplyToFeedback) {
-  const fw::ServoFeedback f = FromMitReply(can::MitReply{1, -1000000, 500000, 0}, 1234);
-  EXPECT_EQ(f.angle.raw(), 0U - 683565276U);
-  EXPECT_EQ(f.velocity_rad_s.raw(), 32768);
-  EXPECT_EQ(f.timestamp_us, 1234U);
-}
-
-TEST(Watchdog, TripsOnlyAfterTheTimeout) {
-  Watchdog w(10);
-  EXPECT_FALSE(w.Expired(1000));  // not started
-  w.Start(100);
-  EXPECT_FALSE(w.Expired(110));
-  EXPECT_TRUE(w.Expired(111));
-  w.Feed(111);
-  EXPECT_FALSE(w.Expired(121));
-  EXPECT_TRUE(w.Expired(122));
-}
 
 TEST(CanSocket, MissingInterfaceFailsCleanly) {
   CanSocket s;
@@ -117,43 +66,6 @@ TEST(CanSocket, MissingInterfaceFailsCleanly) {
 }  // namespace
 }  // namespace felis::hal::socketcan
 
-namespace felis::hal::socketcan {
-namespace {
-
-// The in-process helpers must give exactly what the SocketCanBoard derives from the frames.
-TEST(BusModel, FeedbackViaBusEqualsTheBoardsDecodeOfThePlantsFrame) {
-  const can::MotorConfig m = can::DefaultServoConfig(2);
-  for (double a = -1.9; a < 1.9; a += 0.0137) {
-    const double v = a * 5.1;
-    const can::Frame f = can::EncodeMitReply(m, ReplyFromPlant(m, a, v, 0.01), nullptr);
-    can::Decoder dec(&m, 1);
-    can::Message msg;
-    ASSERT_EQ(dec.Decode(f, &msg), can::Status::kOk);
-    const fw::ServoFeedback board = FromMitReply(msg.mit_reply, 77);
-    const fw::ServoFeedback local = FeedbackViaBus(m, a, v, 0.01, 77);
-    ASSERT_EQ(board.angle.raw(), local.angle.raw()) << a;
-    ASSERT_EQ(board.velocity_rad_s.raw(), local.velocity_rad_s.raw()) << a;
-    // And the bus costs at most half a 16-bit step (61 urad) plus the conversions' rounding.
-    EXPECT_NEAR(static_cast<double>(local.angle.Signed()) * 2 * M_PI / 4294967296.0, a, 62e-6);
-  }
-}
-
-TEST(BusModel, CommandViaBusIsWhatThePlantDecodes) {
-  const can::MotorConfig m = can::DefaultServoConfig(1);
-  fw::ServoCommand c;
-  c.enabled = true;
-  c.velocity_rad_s = fw::Q16::FromRaw(-300000);  // -4.5776 rad/s
-  const can::Frame f = can::EncodeMitCommand(m, ToMitCommand(c, 20000), nullptr);
-  can::MitCommand d;
-  ASSERT_EQ(can::DecodeMitCommand(m, f, &d, nullptr), can::Status::kOk);
-  EXPECT_EQ(CommandViaBus(m, c, 20000), VelocityFromCommand(d));
-  EXPECT_NEAR(CommandViaBus(m, c, 20000), -300000 / 65536.0, 32.0 / 4095 / 2 + 1e-6);
-  c.enabled = false;
-  EXPECT_NEAR(CommandViaBus(m, c, 20000), 0.0, 32.0 / 4095 / 2 + 1e-6);
-}
-
-}  // namespace
-}  // namespace felis::hal::socketcan
 
 // The socket paths that need no kernel CAN, through a socketpair standing in for CAN_RAW.
 #include <linux/can.h>

@@ -12,13 +12,15 @@
 #include <vector>
 
 #include "felis/can/decoder.hpp"
+#include "felis/hal/canbus/can_board.hpp"
+#include "felis/hal/canbus/units.hpp"
 #include "felis/hal/socketcan/board.hpp"
 #include "felis/hal/socketcan/can_socket.hpp"
-#include "felis/hal/socketcan/units.hpp"
 #include "hil_common.hpp"
 #include "peer.hpp"
 
 namespace sc = felis::hal::socketcan;
+namespace canbus = felis::hal::canbus;
 namespace can = felis::can;
 namespace fw = felis::fw;
 using felis::hil::g_iface;
@@ -37,26 +39,27 @@ void TestLockstep() {
   const pid_t pid = StartPeer(o);
   sc::BoardConfig cfg;
   cfg.iface = g_iface;
-  cfg.lockstep = true;
+  cfg.bus.lockstep = true;
   cfg.log_path = g_log_dir + "/hil_lockstep.log";
   sc::SocketCanBoard board;
   CHECK(board.Open(cfg), "%s", board.error().c_str());
-  board.SendHello(1);
+  canbus::CanBoard& bus = board.bus();
+  bus.SendHello(1);
   uint32_t expected = 0, wrong = 0, hellos = 1;
   const int64_t t0 = sc::MonotonicNs();
   for (;;) {
-    const sc::TickStart t = board.BeginTick(100);
-    if (t == sc::TickStart::kTimeout && expected == 0 && hellos < 50) {
-      board.SendHello(1);  // the plant may not have been listening yet
+    const canbus::TickStart t = bus.BeginTick(100);
+    if (t == canbus::TickStart::kTimeout && expected == 0 && hellos < 50) {
+      bus.SendHello(1);  // the plant may not have been listening yet
       ++hellos;
       continue;
     }
-    if (t != sc::TickStart::kReady) {
+    if (t != canbus::TickStart::kReady) {
       break;
     }
     fw::ImuSample imu;
-    const bool fresh = board.PollImu(&imu);
-    if (board.step() != expected || board.NowUs() != expected * 1000U || !fresh ||
+    const bool fresh = bus.PollImu(&imu);
+    if (bus.step() != expected || bus.NowUs() != expected * 1000U || !fresh ||
         imu.gyro_raw[0] != static_cast<int16_t>(expected & 0x7FF)) {
       ++wrong;
     }
@@ -65,10 +68,10 @@ void TestLockstep() {
       c.enabled = true;
       c.velocity_rad_s = fw::Q16::FromInt(1);
       for (int i = 0; i < 2; ++i) {
-        board.SendServo(i, c);
+        bus.SendServo(i, c);
       }
     }
-    board.EndTick();
+    bus.EndTick();
     ++expected;
   }
   const double secs = static_cast<double>(sc::MonotonicNs() - t0) / 1e9;
@@ -76,7 +79,7 @@ void TestLockstep() {
   CHECK(expected == o.lockstep_steps, "lockstep ran %u of %u steps", expected, o.lockstep_steps);
   CHECK(wrong == 0, "%u steps with wrong step/time/IMU", wrong);
   CHECK(peer_rc == 0, "plant stand-in exit %d", peer_rc);
-  CHECK(board.stats().lockstep_missing == 0, "missing data frames");
+  CHECK(bus.stats().lockstep_missing == 0, "missing data frames");
   std::printf("LOCKSTEP %u steps in %.3f s (%.0f steps/s, %u hello)\n", expected, secs,
               expected / secs, hellos);
 }

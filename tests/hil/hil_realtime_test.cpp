@@ -240,7 +240,7 @@ void TestSilence(const char* name, bool imu, int servo) {
       imu ? can::kFaultImuStale : (servo == 1 ? can::kFaultServo1Stale : can::kFaultServo2Stale);
   // From the plant's log: the device's last frame, the first telemetry status with the fault,
   // then the commands on the bus.
-  const sc::BoardConfig cfg;
+  const felis::hal::canbus::CanBoardConfig cfg;
   int64_t last_device_us = -1, fault_us = -1;
   int safe[2] = {0, 0}, unsafe_after = 0;
   for (const LogFrame& f : ReadCandump(r.plant_log)) {

@@ -17,13 +17,15 @@
 #include <vector>
 
 #include "felis/can/decoder.hpp"
+#include "felis/hal/canbus/can_board.hpp"
+#include "felis/hal/canbus/units.hpp"
 #include "felis/hal/socketcan/board.hpp"
 #include "felis/hal/socketcan/can_socket.hpp"
-#include "felis/hal/socketcan/units.hpp"
 #include "hil_common.hpp"
 #include "peer.hpp"
 
 namespace sc = felis::hal::socketcan;
+namespace canbus = felis::hal::canbus;
 namespace can = felis::can;
 namespace fw = felis::fw;
 using felis::hil::g_iface;
@@ -135,10 +137,11 @@ void TestBoardRealTimeAndWatchdogs() {
   // A loaded TCG host stalls the whole VM now and then (measured: up to ~180 ms at load 7 on
   // 2 cores), which trips the default timeouts (10 and 60 ms) with a live peer, correctly: the
   // data is stale. Longer timeouts keep the alive phase clean; the watchdog logic is the same.
-  cfg.imu_timeout_ns = 100'000'000;
-  cfg.servo_timeout_ns = 150'000'000;
+  cfg.bus.imu_timeout_us = 100'000;
+  cfg.bus.servo_timeout_us = 150'000;
   sc::SocketCanBoard board;
   CHECK(board.Open(cfg), "%s", board.error().c_str());
+  canbus::CanBoard& bus = board.bus();
   std::FILE* cmd_csv = std::fopen((g_log_dir + "/hil_realtime_commands.csv").c_str(), "w");
   CHECK(cmd_csv != nullptr, "commands csv");
   if (cmd_csv) {
@@ -164,12 +167,12 @@ void TestBoardRealTimeAndWatchdogs() {
     if (t_stop != 0 && now - t_stop >= silent_ns) {
       break;
     }
-    board.BeginTick(0);
+    bus.BeginTick(0);
     fw::ImuSample imu;
     fw::ServoFeedback fb;
-    board.PollImu(&imu);
+    bus.PollImu(&imu);
     for (int i = 0; i < 2; ++i) {
-      board.PollServo(i, &fb);
+      bus.PollServo(i, &fb);
     }
     if (tick % 20 == 0) {
       for (int i = 0; i < 2; ++i) {
@@ -177,35 +180,36 @@ void TestBoardRealTimeAndWatchdogs() {
         c.enabled = true;
         c.velocity_rad_s = fw::Q16::FromRaw((tick * 97 % 400000) - 200000 + i * 1000);
         c.target = fw::BinaryAngle::FromSigned(tick * 1000000 * (i == 0 ? 1 : -1));
-        board.SendServo(i, c);
+        bus.SendServo(i, c);
         if (t_stop == 0) {
           ++commands_alive[i];
         }
-        if (cmd_csv && (board.fault_flags() & 0x0F) == 0) {
-          const can::MitCommand m = sc::ToMitCommand(c, cfg.kd_velocity_unm_s_per_rad);
+        if (cmd_csv && (bus.fault_flags() & 0x0F) == 0) {
+          const can::MitCommand m = canbus::ToMitCommand(c, cfg.bus.kd_velocity_unm_s_per_rad);
           std::fprintf(cmd_csv, "%d,%d,%d,%d\n", i + 1, m.position_urad, m.velocity_urad_s,
                        m.kd_unm_s_per_rad);
         }
       }
     }
     tel.tick = static_cast<uint32_t>(tick);
-    tel.time_us = board.NowUs();
-    board.Publish(tel);
-    const uint8_t f = board.fault_flags();
+    tel.time_us = bus.NowUs();
+    bus.Publish(tel);
+    const uint8_t f = bus.fault_flags();
     const int64_t after = sc::MonotonicNs();
     if (t_stop == 0 && tick >= 50) {
       faults_while_alive |= f;
     }
-    const int64_t board_ns = int64_t{board.NowUs()} * 1000;
+    const int64_t board_ns = int64_t{bus.NowUs()} * 1000;
     if (t_stop != 0 && imu_fault_ns < 0 && (f & can::kFaultImuStale)) {
       imu_fault_ns = after - t_stop;
-      imu_fault_age_ns = board_ns - board.imu_watchdog().last_ns();
+      imu_fault_age_ns = board_ns - int64_t{bus.imu_watchdog().last_us()} * 1000;
     }
     if (t_stop != 0 && servo_fault_ns < 0 && (f & can::kFaultServo1Stale) &&
         (f & can::kFaultServo2Stale)) {
       servo_fault_ns = after - t_stop;
-      servo_fault_age_ns =
-          board_ns - std::min(board.servo_watchdog(0).last_ns(), board.servo_watchdog(1).last_ns());
+      servo_fault_age_ns = board_ns - int64_t{std::min(bus.servo_watchdog(0).last_us(),
+                                                       bus.servo_watchdog(1).last_us())} *
+                                          1000;
     }
     next += 1'000'000;
     SleepUntil(next);
@@ -216,7 +220,7 @@ void TestBoardRealTimeAndWatchdogs() {
   if (cmd_csv) {
     std::fclose(cmd_csv);
   }
-  const sc::BoardStats& st = board.stats();
+  const canbus::CanBoardStats& st = bus.stats();
   std::printf("board: %llu IMU samples (%llu lost), replies %llu/%llu, %llu commands, %llu safe\n",
               static_cast<unsigned long long>(st.imu_samples),
               static_cast<unsigned long long>(st.imu_seq_gaps),
@@ -236,14 +240,14 @@ void TestBoardRealTimeAndWatchdogs() {
           static_cast<unsigned long long>(commands_alive[i]));
   }
   CHECK(faults_while_alive == 0, "faults 0x%02X while the peer was alive", faults_while_alive);
-  CHECK(board.decoder().counters().Errors() == 0, "decode errors");
+  CHECK(bus.decoder().counters().Errors() == 0, "decode errors");
   // A fault is raised no earlier than the timeout after the last sample/reply and within 50 ms
   // of it; seen from the stop, within timeout + 50 ms.
   const long long imu_ms = imu_fault_ns / 1'000'000, servo_ms = servo_fault_ns / 1'000'000;
   const long long imu_age = imu_fault_age_ns / 1'000'000,
                   servo_age = servo_fault_age_ns / 1'000'000;
-  const long long imu_to = cfg.imu_timeout_ns / 1'000'000,
-                  servo_to = cfg.servo_timeout_ns / 1'000'000;
+  const long long imu_to = cfg.bus.imu_timeout_us / 1000,
+                  servo_to = cfg.bus.servo_timeout_us / 1000;
   std::printf(
       "WATCHDOG silent peer: IMU fault %lld ms after the stop, %lld ms after the last sample "
       "(timeout %lld); servo fault %lld ms after the stop, %lld ms after the last reply "

@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "felis/can/ids.hpp"
-#include "felis/hal/socketcan/board.hpp"
+#include "felis/hal/canbus/can_board.hpp"
 
 namespace felis::tools {
 namespace {
@@ -36,7 +36,7 @@ double Percentile(std::vector<double> v, double p) {
 PlantBus::PlantBus(const std::string& iface, const std::string& log_path,
                    const FaultOptions& faults)
     : faults_(faults) {
-  const sc::BoardConfig cfg;  // servo node ids the controller also uses
+  const hal::canbus::CanBoardConfig cfg;  // servo node ids the controller also uses
   if (!socket_.Open(iface, {{cfg.motors[0].node_id},
                             {cfg.motors[1].node_id},
                             {can::kTelemetryStatusId, 0x7FC},  // 0x100..0x103

@@ -2,19 +2,20 @@
 // `felis plant --can IFACE --lockstep`: per 1 ms step k the plant sends IMU gyro + accel
 // (seq k), both servos' MIT replies and SYNC(k, frames actually sent), applies the MIT commands
 // that arrive before DONE(k), then steps the physics (hal/socketcan/README.md). Replies are
-// built with ReplyFromPlant() and commands read with VelocityFromCommand(), the same path the
-// in-process loop (sim_host/src/closed_loop.cpp) runs through FeedbackViaBus()/CommandViaBus(),
-// so without fault injection the landing equals `felis drop --policy P --json` bit for bit.
-// With --drop-fraction or silencing the run stays deterministic (the drops are a function of
-// the seed and the frame, SYNC counts only what was sent).
+// built with sim::ReplyFromPlant() and commands read with sim::VelocityFromCommand(), the same path
+// the in-process loop (sim_host/src/closed_loop.cpp) runs through
+// sim::FeedbackViaBus()/sim::CommandViaBus(), so without fault injection the landing equals `felis
+// drop --policy P --json` bit for bit. With --drop-fraction or silencing the run stays
+// deterministic (the drops are a function of the seed and the frame, SYNC counts only what was
+// sent).
 #include <stdexcept>
 #include <string>
 
 #include "felis/can/decoder.hpp"
 #include "felis/can/ids.hpp"
-#include "felis/hal/socketcan/board.hpp"
-#include "felis/hal/socketcan/bus_model.hpp"
+#include "felis/hal/canbus/can_board.hpp"
 #include "felis/hal/socketcan/can_socket.hpp"
+#include "felis/sim/bus_model.hpp"
 #include "plant_run.hpp"
 
 namespace felis::tools {
@@ -22,7 +23,7 @@ namespace felis::tools {
 namespace sc = hal::socketcan;
 
 void WaitHello(PlantBus& bus, bool lockstep, int timeout_s) {
-  const sc::BoardConfig cfg;
+  const hal::canbus::CanBoardConfig cfg;
   can::Decoder dec(cfg.motors, fw::kNumServos);
   const int64_t end_ns = sc::MonotonicNs() + static_cast<int64_t>(timeout_s) * 1000000000;
   const can::LockstepMode want =
@@ -45,7 +46,7 @@ void WaitHello(PlantBus& bus, bool lockstep, int timeout_s) {
 }
 
 PlantRun RunLockstep(const sim::RobotParams& params, const PlantOptions& o) {
-  const sc::BoardConfig bus_cfg;  // servo ranges and ids the controller also uses
+  const hal::canbus::CanBoardConfig bus_cfg;  // servo ranges and ids the controller also uses
   PlantBus bus(o.iface, o.log_path, o.faults);
   can::Decoder dec(bus_cfg.motors, fw::kNumServos);
   WaitHello(bus, true, o.hello_timeout_s);
@@ -65,8 +66,8 @@ PlantRun RunLockstep(const sim::RobotParams& params, const PlantOptions& o) {
     const sim::ImuRaw& imu = plant.imu();
     can::ImuVector gyro{seq, {}}, accel{seq, {}};
     for (int i = 0; i < 3; ++i) {
-      gyro.raw[i] = sc::ImuRawViaBus(imu.gyro[i]);
-      accel.raw[i] = sc::ImuRawViaBus(imu.accel[i]);
+      gyro.raw[i] = sim::ImuRawViaBus(imu.gyro[i]);
+      accel.raw[i] = sim::ImuRawViaBus(imu.accel[i]);
     }
     const bool imu_silent = silent && o.faults.silence_imu;
     uint32_t sent = 0;
@@ -79,7 +80,8 @@ PlantRun RunLockstep(const sim::RobotParams& params, const PlantOptions& o) {
       const bool ok = bus.SendDevice(
           can::EncodeMitReply(
               bus_cfg.motors[j],
-              sc::ReplyFromPlant(bus_cfg.motors[j], fb.angle_rad, fb.velocity_rad_s, 0.0), nullptr),
+              sim::ReplyFromPlant(bus_cfg.motors[j], fb.angle_rad, fb.velocity_rad_s, 0.0),
+              nullptr),
           uint64_t{k} * fw::kNumServos + static_cast<uint64_t>(j),  // both replies share ID 0
           silent && o.faults.silence_servo == j + 1);
       sent += ok ? 1 : 0;
@@ -104,7 +106,7 @@ PlantRun RunLockstep(const sim::RobotParams& params, const PlantOptions& o) {
       if (m.kind == can::Kind::kMitCommand) {
         ++bus.counters().commands;
         plant.SetServoCommand(static_cast<int>(m.motor_index),
-                              sc::VelocityFromCommand(m.mit_command));
+                              sim::VelocityFromCommand(m.mit_command));
       } else {
         ++bus.counters().telemetry;
       }

@@ -18,9 +18,9 @@
 
 #include "felis/can/decoder.hpp"
 #include "felis/can/ids.hpp"
-#include "felis/hal/socketcan/board.hpp"
-#include "felis/hal/socketcan/bus_model.hpp"
+#include "felis/hal/canbus/can_board.hpp"
 #include "felis/hal/socketcan/can_socket.hpp"
+#include "felis/sim/bus_model.hpp"
 #include "plant_run.hpp"
 
 namespace felis::tools {
@@ -84,8 +84,8 @@ class RealTimePlant {
     const sim::ImuRaw& imu = plant_.imu();
     can::ImuVector gyro{seq, {}}, accel{seq, {}};
     for (int i = 0; i < 3; ++i) {
-      gyro.raw[i] = sc::ImuRawViaBus(imu.gyro[i]);
-      accel.raw[i] = sc::ImuRawViaBus(imu.accel[i]);
+      gyro.raw[i] = sim::ImuRawViaBus(imu.gyro[i]);
+      accel.raw[i] = sim::ImuRawViaBus(imu.accel[i]);
     }
     const bool silent = Silenced() && o_.faults.silence_imu;
     bus_->SendDevice(can::EncodeImuGyro(gyro), k, silent);
@@ -96,7 +96,7 @@ class RealTimePlant {
     const sim::ServoFeedback fb = plant_.servo_feedback(j);
     const can::MotorConfig& motor = cfg_.motors[j];
     const can::Frame f = can::EncodeMitReply(
-        motor, sc::ReplyFromPlant(motor, fb.angle_rad, fb.velocity_rad_s, 0.0), nullptr);
+        motor, sim::ReplyFromPlant(motor, fb.angle_rad, fb.velocity_rad_s, 0.0), nullptr);
     const uint64_t index = reply_count_[j]++ * fw::kNumServos + static_cast<uint64_t>(j);
     if (bus_->SendDevice(f, index, Silenced() && o_.faults.silence_servo == j + 1))
       ++bus_->counters().replies;
@@ -123,7 +123,7 @@ class RealTimePlant {
           ++bus_->counters().commands;
           bus_->NoteCommand(rx_ns);
           plant_.SetServoCommand(static_cast<int>(m.motor_index),
-                                 sc::VelocityFromCommand(m.mit_command));
+                                 sim::VelocityFromCommand(m.mit_command));
           if (o_.reply_rate_hz == 0) Reply(static_cast<int>(m.motor_index));
           break;
         case can::Kind::kMitSpecial:  // enter / exit motor mode, set zero: a servo answers too
@@ -144,7 +144,7 @@ class RealTimePlant {
 
   const PlantOptions& o_;
   PlantBus* bus_;
-  const sc::BoardConfig cfg_;  // servo ranges and ids the controller also uses
+  const hal::canbus::CanBoardConfig cfg_;  // servo ranges and ids the controller also uses
   can::Decoder dec_{cfg_.motors, fw::kNumServos};
   sim::Plant plant_;
   uint64_t reply_count_[fw::kNumServos] = {0, 0};

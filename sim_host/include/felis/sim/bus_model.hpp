@@ -3,8 +3,8 @@
 // The plant as a CAN peer builds its MIT replies with ReplyFromPlant() and reads commands
 // with VelocityFromCommand(); the in-process loop (hal/sim) gets bit-for-bit the same
 // firmware inputs and plant inputs by calling FeedbackViaBus() / CommandViaBus(), which run
-// exactly the encode -> frame -> decode path the SocketCanBoard runs. That is what makes a
-// lockstep HIL run equal to the in-process closed loop (hal/socketcan/README.md).
+// exactly the encode -> frame -> decode path the portable CAN board (hal/canbus) runs. That
+// is what makes a lockstep run over CAN equal to the in-process closed loop.
 #pragma once
 
 #include <cstdint>
@@ -13,7 +13,7 @@
 #include "felis/can/mit.hpp"
 #include "felis/fw/io.hpp"
 
-namespace felis::hal::socketcan {
+namespace felis::sim {
 
 // Plant servo state -> the MIT reply the servo sends (values rounded to micro units).
 can::MitReply ReplyFromPlant(const can::MotorConfig& motor, double angle_rad, double velocity_rad_s,
@@ -34,6 +34,8 @@ double CommandViaBus(const can::MotorConfig& motor, const fw::ServoCommand& cmd,
 // An IMU count as an IMU frame can carry it: -32768 is the frame's "invalid" marker
 // (can::kImuInvalidRaw, rejected by the decoder), so a real sensor clips at -32767. The plant's
 // saturated samples (an impact) must be clipped the same way in both loops.
-constexpr int16_t ImuRawViaBus(int16_t raw) { return raw == can::kImuInvalidRaw ? -32767 : raw; }
+constexpr int16_t ImuRawViaBus(int16_t raw) {
+  return raw == can::kImuInvalidRaw ? -32767 : raw;
+}
 
-}  // namespace felis::hal::socketcan
+}  // namespace felis::sim

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "felis/hal/socketcan/units.hpp"
+#include "felis/hal/canbus/units.hpp"
 
-namespace felis::hal::socketcan {
+#include "felis/fw/fixed.hpp"
+
+namespace felis::hal::canbus {
 namespace {
 
 // 2 pi 1e6 2^8 = 1608495438.6 (urad per turn, Q8): |angle| <= 2^31 keeps the product < 2^62.
@@ -9,36 +11,31 @@ constexpr int64_t kUradPerTurnQ8 = 1608495439;
 // 2^32 / (2 pi 1e6) 2^24 = 11468322278.4 (binary-angle units per urad, Q24).
 constexpr int64_t kBamPerUradQ24 = 11468322278;
 constexpr int32_t kUradClamp = 8000000;
-
-int64_t RoundShift(int64_t v, int s) {
-  const int64_t half = int64_t{1} << (s - 1);
-  return v >= 0 ? (v + half) >> s : -((-v + half) >> s);
-}
-
-int32_t Sat32(int64_t v) {
-  return v > INT32_MAX ? INT32_MAX : (v < INT32_MIN ? INT32_MIN : static_cast<int32_t>(v));
-}
+constexpr int64_t kMicroPerUnit = 1000000;
 
 }  // namespace
 
 int32_t AngleToUrad(fw::BinaryAngle angle) {
-  return static_cast<int32_t>(RoundShift(int64_t{angle.Signed()} * kUradPerTurnQ8, 40));
+  return static_cast<int32_t>(fw::RoundShiftRight(int64_t{angle.Signed()} * kUradPerTurnQ8, 40));
 }
 
 fw::BinaryAngle UradToAngle(int32_t urad) {
   const int32_t u = urad > kUradClamp ? kUradClamp : (urad < -kUradClamp ? -kUradClamp : urad);
-  const int64_t bam = RoundShift(int64_t{u} * kBamPerUradQ24, 24);
+  const int64_t bam = fw::RoundShiftRight(int64_t{u} * kBamPerUradQ24, 24);
   return fw::BinaryAngle::FromRaw(static_cast<uint32_t>(bam));  // modulo 2^32: wraps
 }
 
 int32_t Q16ToMicro(fw::Q16 v) {
-  return Sat32(RoundShift(int64_t{v.raw()} * 1000000, 16));
+  return fw::SatToI32(fw::RoundShiftRight(int64_t{v.raw()} * kMicroPerUnit, 16));
 }
 
 fw::Q16 MicroToQ16(int32_t micro) {
+  // Rounded to nearest, ties away from zero. A 64-bit division (__aeabi_ldivmod on Cortex-M)
+  // runs once per servo reply, 2 kHz at most.
   const int64_t num = int64_t{micro} * 65536;
-  const int64_t q = num >= 0 ? (num + 500000) / 1000000 : -((-num + 500000) / 1000000);
-  return fw::Q16::FromRaw(Sat32(q));
+  const int64_t half = kMicroPerUnit / 2;
+  const int64_t q = num >= 0 ? (num + half) / kMicroPerUnit : -((-num + half) / kMicroPerUnit);
+  return fw::Q16::FromRaw(fw::SatToI32(q));
 }
 
 can::MitCommand ToMitCommand(const fw::ServoCommand& cmd, int32_t kd_velocity_unm_s_per_rad) {
@@ -59,4 +56,4 @@ fw::ServoFeedback FromMitReply(const can::MitReply& reply, uint32_t timestamp_us
   return f;
 }
 
-}  // namespace felis::hal::socketcan
+}  // namespace felis::hal::canbus

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-#include "felis/hal/socketcan/bus_model.hpp"
+#include "felis/sim/bus_model.hpp"
 
 #include <cmath>
 
-#include "felis/hal/socketcan/units.hpp"
+#include "felis/hal/canbus/units.hpp"
 
-namespace felis::hal::socketcan {
+namespace felis::sim {
 namespace {
 
 int32_t Micro(double v) {
@@ -32,7 +32,7 @@ fw::ServoFeedback FeedbackViaBus(const can::MotorConfig& motor, double angle_rad
       motor, ReplyFromPlant(motor, angle_rad, velocity_rad_s, torque_n_m), nullptr);
   can::MitReply r;
   can::DecodeMitReply(&motor, 1, f, &r, nullptr);
-  return FromMitReply(r, stamp_us);
+  return hal::canbus::FromMitReply(r, stamp_us);
 }
 
 double VelocityFromCommand(const can::MitCommand& decoded) {
@@ -41,11 +41,11 @@ double VelocityFromCommand(const can::MitCommand& decoded) {
 
 double CommandViaBus(const can::MotorConfig& motor, const fw::ServoCommand& cmd,
                      int32_t kd_velocity_unm_s_per_rad) {
-  const can::Frame f =
-      can::EncodeMitCommand(motor, ToMitCommand(cmd, kd_velocity_unm_s_per_rad), nullptr);
+  const can::Frame f = can::EncodeMitCommand(
+      motor, hal::canbus::ToMitCommand(cmd, kd_velocity_unm_s_per_rad), nullptr);
   can::MitCommand d;
   can::DecodeMitCommand(motor, f, &d, nullptr);
   return VelocityFromCommand(d);
 }
 
-}  // namespace felis::hal::socketcan
+}  // namespace felis::sim
