@@ -2,10 +2,7 @@
 # CMake toolchain for the felis Cortex-M builds (arm-none-eabi-gcc + newlib-nano, bare metal).
 # Do not use directly: include it from a board file (cortex-m4.cmake, cortex-m3.cmake) that sets
 # FELIS_BOARD first. CMake reads this file several times (once per try_compile), so it only sets
-# variables. Board table:
-#   mps2-an386  Cortex-M4F, hard float (FPU enabled by the startup, used by board code only)
-#   mps2-an385  Cortex-M3, no FPU, soft-float ABI (the build gate forbids __aeabi_f*/__aeabi_d*)
-# Both boards run under qemu-system-arm with semihosting, through toolchain/qemu-run.sh, which
+# variables. The QEMU boards run under qemu-system-arm with semihosting, through toolchain/qemu-run.sh, which
 # ctest prepends to every target test (CMAKE_CROSSCOMPILING_EMULATOR).
 if(NOT FELIS_BOARD)
   message(FATAL_ERROR "toolchain/arm-none-eabi.cmake: include it from a board toolchain file")
@@ -22,17 +19,16 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
 set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
 
-if(FELIS_BOARD STREQUAL "mps2-an386")
-  set(FELIS_CPU_FLAGS "-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16")
-  set(FELIS_BOARD_HAS_FPU 1)
-  set(FELIS_QEMU_MACHINE mps2-an386)
-elseif(FELIS_BOARD STREQUAL "mps2-an385")
-  set(FELIS_CPU_FLAGS "-mcpu=cortex-m3 -mthumb -mfloat-abi=soft")
-  set(FELIS_BOARD_HAS_FPU 0)
-  set(FELIS_QEMU_MACHINE mps2-an385)
-else()
-  message(FATAL_ERROR "unknown FELIS_BOARD '${FELIS_BOARD}' (mps2-an386 or mps2-an385)")
+# The board table is the folder toolchain/boards: one file per board, setting FELIS_CPU_FLAGS,
+# FELIS_BOARD_HAS_FPU, FELIS_QEMU_MACHINE (empty: no emulator), FELIS_BOARD_SOURCE (the board
+# file in hal/cortexm/src) and FELIS_BOARD_FRAME_PORT (its CAN frame port driver). The linker
+# script is toolchain/ld/<board>.ld. Adding a board: docs/porting.md.
+set(_felis_board_file "${CMAKE_CURRENT_LIST_DIR}/boards/${FELIS_BOARD}.cmake")
+if(NOT EXISTS "${_felis_board_file}")
+  file(GLOB _felis_boards RELATIVE "${CMAKE_CURRENT_LIST_DIR}/boards" "${CMAKE_CURRENT_LIST_DIR}/boards/*.cmake")
+  message(FATAL_ERROR "unknown FELIS_BOARD '${FELIS_BOARD}': no ${_felis_board_file} (boards: ${_felis_boards})")
 endif()
+include("${_felis_board_file}")
 
 # The firmware is C++17 without exceptions, RTTI or thread-safe statics (no __cxa_guard_*);
 # -fstack-usage / -fcallgraph-info feed the max-stack report (toolchain/size_report.py).
@@ -47,6 +43,6 @@ set(CMAKE_EXE_LINKER_FLAGS_INIT
     "--specs=nano.specs -nostartfiles -Wl,--gc-sections -Wl,--no-warn-rwx-segments")
 
 set(FELIS_TARGET "cortexm" CACHE STRING "host or cortexm" FORCE)
-set(FELIS_BOARD "${FELIS_BOARD}" CACHE STRING "Cortex-M board (mps2-an386 or mps2-an385)" FORCE)
+set(FELIS_BOARD "${FELIS_BOARD}" CACHE STRING "Cortex-M board (a file in toolchain/boards)" FORCE)
 set(FELIS_TOOLCHAIN_DIR "${CMAKE_CURRENT_LIST_DIR}")
 set(CMAKE_CROSSCOMPILING_EMULATOR "${CMAKE_CURRENT_LIST_DIR}/qemu-run.sh;--machine;${FELIS_QEMU_MACHINE}")

@@ -6,7 +6,6 @@
 #include <cstdint>
 
 #include "felis/hal/cortexm/board.hpp"
-#include "felis/hal/cortexm/can_port.hpp"
 #include "felis/hal/cortexm/console.hpp"
 #include "felis/hal/cortexm/systick.hpp"
 #include "target_check.hpp"
@@ -58,10 +57,6 @@ int main() {
   const uint64_t now_us = SysTickTimeBase::NowUs();
   check.Expect(now_us >= 5000u && now_us < 5000u + 1000u * 1000u, "NowUs() counts microseconds");
   SysTickTimeBase::Stop();
-
-  felis::can::Frame frame{};
-  check.Expect(!CanPortInit(1'000'000u), "MPS2 has no CAN controller (null port)");
-  check.Expect(!CanPortSend(frame) && !CanPortReceive(&frame), "null CAN port moves no frames");
 
   const uint32_t used_b = StackHighWaterBytes();
   check.Expect(used_b > 0u && used_b < StackReservedBytes(), "stack within its reserve");

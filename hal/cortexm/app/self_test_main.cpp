@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: MIT
-// felis-fw.elf: the firmware image. Boots, validates the policy table embedded in flash,
-// runs the controller self-test (self_test.hpp), prints one result line on UART0 and exits
-// with a status (0 pass, 1 self-test failure, 2 bad table). On the robot, the control loop
-// would start where this returns: a 1 kHz IMU-driven hal::Runner on the board's CAN port
-// (can_port.hpp) — the MPS2 boards under QEMU have neither IMU nor CAN.
+// felis-fw-selftest.elf: boots, validates the policy table embedded in flash, runs the
+// controller self-test (self_test.hpp), prints one result line on UART0 and exits with a
+// status (0 pass, 1 self-test failure, 2 bad table). The flight image (flight_main.cpp) runs
+// the same controller on the board's CAN frame port instead.
 #include <cstdint>
 
 #include "felis/fw/qtable.hpp"
@@ -28,7 +27,7 @@ felis::fw::QTable g_table;
 
 int main() {
   cm::SysTickTimeBase::Start(1000u);
-  cm::ConsoleWrite("felis-fw ");
+  cm::ConsoleWrite("felis-fw-selftest ");
   cm::ConsoleWrite(cm::BoardName());
   const felis::fw::QTableError err =
       felis::fw::ParseQTable(cm::kDefaultPolicy, cm::kDefaultPolicyBytes, &g_table);
