@@ -8,10 +8,12 @@
 # (toolchain/size_report.py, which also fails the build if the worst-case stack exceeds the
 # reserved stack). Figures land in bin/<name>.size.json for the benchmark script.
 # REPORT_ALWAYS: also print the report on every build, even when nothing relinked.
+# BUDGET: the image ships; its flash and RAM must fit the small parts felis targets (64 KiB of
+# flash, 8 KiB of RAM, e.g. an STM32F303K8), or the build fails.
 include_guard(GLOBAL)
 
 function(felis_add_image name)
-  cmake_parse_arguments(ARG "REPORT_ALWAYS" "CONSOLE" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "REPORT_ALWAYS;BUDGET" "CONSOLE" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_CONSOLE)
     set(ARG_CONSOLE semihost)
   endif()
@@ -42,7 +44,10 @@ function(felis_add_image name)
   endif()
   set(report_args)
   if(FELIS_BOARD_HAS_FPU)
-    set(report_args --fpu)
+    list(APPEND report_args --fpu)
+  endif()
+  if(ARG_BUDGET)
+    list(APPEND report_args --budget)
   endif()
   set(report_cmd ${Python3_EXECUTABLE} ${FELIS_TOOLCHAIN_DIR}/size_report.py
                  --elf $<TARGET_FILE:${name}> ${report_args}

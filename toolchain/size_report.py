@@ -206,6 +206,8 @@ def main():
     ap.add_argument("--fpu", action="store_true", help="exception frames may carry FP context")
     ap.add_argument("--json", help="also write the figures to this file")
     ap.add_argument("--objects", nargs="*", default=[])
+    ap.add_argument("--budget", action="store_true",
+                    help="fail if flash or RAM exceed the small-part budget (64 KiB / 8 KiB)")
     args = ap.parse_args()
 
     secs = sections(args.elf)
@@ -279,6 +281,10 @@ def main():
         problems.append(f"worst-case stack {worst_b} B exceeds the {stack_b} B reserved")
     if heap_b != 0:
         problems.append(f"heap is {heap_b} B, must be 0")
+    if args.budget and flash_b > FLASH_BUDGET_B:
+        problems.append(f"flash {flash_b} B exceeds the {FLASH_BUDGET_B} B budget")
+    if args.budget and ram_b > RAM_BUDGET_B:
+        problems.append(f"RAM {ram_b} B exceeds the {RAM_BUDGET_B} B budget")
     for p in problems:
         print(f"size: {name}: ERROR {p}", file=sys.stderr)
     return 1 if problems else 0

@@ -275,6 +275,42 @@ TEST(CanBoard, BadFramesRaiseTheDecodeFaultInTelemetry) {
   EXPECT_EQ(port.sent.size(), 3U);
 }
 
+// A board whose IMU is wired to the MCU: samples come from the device, the bus's IMU frames
+// are ignored, and the device feeds the IMU watchdog.
+class CountingImu final : public ImuDevice {
+ public:
+  bool Poll(fw::ImuSample* out) override {
+    if (!ready) return false;
+    out->gyro_raw[1] = 77;
+    ready = false;
+    return true;
+  }
+  bool ready = false;
+};
+
+TEST(CanBoard, AWiredImuReplacesTheBusImu) {
+  MemoryPort port;
+  CountingImu imu;
+  CanBoard board;
+  board.Open(&port, CanBoardConfig{});
+  board.SetImuDevice(&imu);
+  QueueImu(port, 1, 5, 5);
+  board.BeginTick(0);
+  fw::ImuSample s;
+  EXPECT_FALSE(board.PollImu(&s));  // the bus sample is not the IMU's
+  for (uint32_t t = 1; t <= 30; ++t) {
+    port.now_us = t * 1000;
+    imu.ready = true;
+    board.BeginTick(0);
+    ASSERT_TRUE(board.PollImu(&s));
+    EXPECT_EQ(s.gyro_raw[1], 77);
+  }
+  EXPECT_EQ(board.fault_flags() & can::kFaultImuStale, 0);
+  port.now_us += CanBoardConfig{}.imu_timeout_us + 1000;  // the device goes quiet
+  board.BeginTick(0);
+  EXPECT_NE(board.fault_flags() & can::kFaultImuStale, 0);
+}
+
 TEST(CanBoard, RefusedFramesAreCounted) {
   MemoryPort port;
   port.refuse_sends = true;

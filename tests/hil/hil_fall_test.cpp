@@ -4,7 +4,7 @@
 // core on hal/socketcan, no Bullet) as two processes fly a drop from 180 deg with the paper
 // policy. The plant's landing JSON must equal, byte for byte, what the in-process closed loop
 // (`felis drop --policy FILE --json`, same seed) prints: the bus model makes both loops compute
-// identical integers (hal/socketcan/README.md, "Lockstep").
+// identical integers (docs/can.md, "Lockstep").
 // Files (copied to /aux by run_vcan.sh): felis, felis-fw, robot.json, paper.qtab.
 // Usage: hil_fall_test [--iface vcan0] [--log-dir DIR]; env FELIS_HIL_AUX overrides /aux.
 #include <cstdio>

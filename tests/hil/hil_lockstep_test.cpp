@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// HIL test of the lockstep handshake (hal/socketcan/README.md) on a real kernel's vcan:
+// HIL test of the lockstep handshake (docs/can.md) on a real kernel's vcan:
 //   1. SocketCanBoard in lockstep against a forked plant stand-in (300 steps)
 //   2. felis-fw (the firmware core on hal/socketcan) in lockstep through a scripted fall
 // Prints "HIL_LOCKSTEP PASS" and exits 0 only if every check passed.

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `felis plant --can IFACE --lockstep`: per 1 ms step k the plant sends IMU gyro + accel
 // (seq k), both servos' MIT replies and SYNC(k, frames actually sent), applies the MIT commands
-// that arrive before DONE(k), then steps the physics (hal/socketcan/README.md). Replies are
+// that arrive before DONE(k), then steps the physics (docs/can.md). Replies are
 // built with sim::ReplyFromPlant() and commands read with sim::VelocityFromCommand(), the same path
 // the in-process loop (sim_host/src/closed_loop.cpp) runs through
 // sim::FeedbackViaBus()/sim::CommandViaBus(), so without fault injection the landing equals `felis

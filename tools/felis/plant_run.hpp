@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The two run modes of `felis plant --can IFACE` (cmd_plant.cpp parses the options):
-// lockstep (plant_lockstep.cpp, hal/socketcan/README.md "Lockstep handshake") and real time
+// lockstep (plant_lockstep.cpp, docs/can.md "Lockstep handshake") and real time
 // (plant_realtime.cpp: the wall clock paces the 1 kHz IMU, servos reply to each command).
 #pragma once
 

@@ -240,6 +240,14 @@ void CanBoard::SendSafe() {
 }
 
 bool CanBoard::PollImuImpl(fw::ImuSample* out) {
+  if (imu_device_ != nullptr) {
+    if (!imu_device_->Poll(out)) {
+      return false;
+    }
+    imu_wd_.Feed(NowUsImpl());
+    ++stats_.imu_samples;
+    return true;
+  }
   if (!imu_fresh_) {
     return false;
   }

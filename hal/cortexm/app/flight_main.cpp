@@ -14,6 +14,7 @@
 #include "felis/hal/cortexm/console.hpp"
 #include "felis/hal/cortexm/default_policy.hpp"
 #include "felis/hal/cortexm/frame_port.hpp"
+#include "felis/hal/cortexm/imu.hpp"
 #include "felis/hal/cortexm/systick.hpp"
 
 namespace cm = felis::hal::cortexm;
@@ -97,6 +98,7 @@ int main() {
   canbus::CanBoardConfig config;
   config.lockstep = lockstep;
   g_board.Open(port, config);
+  g_board.SetImuDevice(cm::BoardImu());
   const canbus::FlightOptions options;
   SysTickPacer pacer;
   const canbus::FlightResult r = lockstep

@@ -6,6 +6,7 @@
 
 #include "felis/hal/cortexm/board.hpp"
 #include "felis/hal/cortexm/console.hpp"
+#include "felis/hal/cortexm/imu.hpp"
 #include "felis/hal/cortexm/semihosting.hpp"
 
 namespace felis::hal::cortexm {
@@ -44,6 +45,10 @@ void BoardInit() {
   Scb(kScbCcr) |= kCcrDiv0Trap;
   Scb(kScbShcsr) |= kShcsrFaultsEnable;
   ConsoleInit();
+}
+
+ImuDevice* BoardImu() {
+  return nullptr;  // the IMU is a node on the bus (the simulator's, under QEMU)
 }
 
 void BoardExit(int status) {

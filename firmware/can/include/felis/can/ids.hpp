@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The felis CAN identifier plan (standard 11-bit IDs). dbc/felis.dbc describes every frame
-// below; hal/socketcan/README.md explains the lockstep handshake.
+// below; docs/can.md explains the lockstep handshake.
 //
 // Lower ID = higher arbitration priority: servo replies and commands first, then the IMU, then
 // telemetry. The lockstep frames take the lowest priority on purpose: a CAN controller that

@@ -86,7 +86,7 @@ Status Decode(const Frame& f, TelemetryAttitude* out);
 Status Decode(const Frame& f, TelemetryServo* out);
 Status Decode(const Frame& f, TelemetryBus* out);
 
-// Lockstep (hal/socketcan/README.md). SYNC 0x7F0, DLC 5: step u32 | data_frames u8 (frames
+// Lockstep (docs/can.md). SYNC 0x7F0, DLC 5: step u32 | data_frames u8 (frames
 // the plant sent for this step before SYNC). DONE 0x7F1, DLC 6: step u32 | data_frames u8
 // (controller frames sent for this step before DONE) | phase u8 (0..3).
 // CONTROL 0x7F2, DLC 8: op u8 (1..4) | version u8 | mode u8 (0..1) | reserved u8 (0) | run u32.

@@ -31,6 +31,7 @@
 #include "felis/can/messages.hpp"
 #include "felis/fw/io.hpp"
 #include "felis/hal/board.hpp"
+#include "felis/hal/interfaces.hpp"
 #include "felis/hal/canbus/frame_port.hpp"
 #include "felis/hal/canbus/watchdog.hpp"
 
@@ -84,6 +85,10 @@ class CanBoard : public BoardBase<CanBoard> {
   // Binds the board to its port (which must outlive it) and resets every counter.
   void Open(FramePort* port, const CanBoardConfig& config);
   void SetCommandObserver(CommandObserver* observer) { observer_ = observer; }
+  // The IMU seam: a board whose IMU is wired to the MCU (SPI, I2C) passes its driver here, and
+  // samples come from it instead of the bus's IMU frames (same watchdog, same counters).
+  // nullptr (the default): the IMU is a node on the bus, as in HIL and PIL.
+  void SetImuDevice(ImuDevice* imu) { imu_device_ = imu; }
 
   // Real time: drains pending frames and runs the watchdogs (kReady; kEnd once the plant sent
   // CONTROL end; kDown while the port is down). Lockstep: waits up to timeout_ms for the
@@ -126,6 +131,7 @@ class CanBoard : public BoardBase<CanBoard> {
 
   FramePort* port_ = nullptr;
   CommandObserver* observer_ = nullptr;
+  ImuDevice* imu_device_ = nullptr;
   CanBoardConfig config_;
   can::Decoder decoder_{nullptr, 0};
   Watchdog imu_wd_;
