@@ -53,7 +53,51 @@ size_t HeaderBytes(size_t dims, size_t levels) {
   return kFixedHeader + kDimBytes * dims + 4 * kNumServos * levels;
 }
 
+// Everything before the values (one writer for both forms, so their headers cannot drift).
+// The caller has checked the spec; returns the header size.
+size_t WriteHeader(const QTableSpec& spec, uint32_t states, uint32_t actions, uint8_t* out) {
+  const uint8_t dims = spec.space.num_dims;
+  const size_t header = HeaderBytes(dims, spec.num_levels);
+  out[0] = 'F';
+  out[1] = 'Q';
+  out[2] = 'T';
+  out[3] = 'B';
+  Put16(out + 4, kQTableVersion);
+  Put16(out + 6, static_cast<uint32_t>(header));
+  out[8] = dims;
+  out[9] = spec.value_type;
+  out[10] = kNumServos;
+  out[11] = spec.num_levels;
+  Put32(out + 12, states);
+  Put16(out + 16, actions);
+  Put16(out + 18, 0);
+  Put32(out + 20, AsU32(spec.scale_q16));
+  for (int i = 0; i < dims; ++i) {
+    uint8_t* p = out + kFixedHeader + kDimBytes * static_cast<size_t>(i);
+    const StateDim& d = spec.space.dim[i];
+    p[0] = static_cast<uint8_t>(d.feature);
+    p[1] = d.wrap ? 1 : 0;
+    Put16(p + 2, d.bins);
+    Put32(p + 4, AsU32(d.lo));
+    Put32(p + 8, d.width);
+  }
+  uint8_t* lv = out + kFixedHeader + kDimBytes * dims;
+  for (int s = 0; s < kNumServos; ++s) {
+    for (int l = 0; l < spec.num_levels; ++l) {
+      Put32(lv + 4 * (s * spec.num_levels + l), AsU32(spec.levels_ba[s][l]));
+    }
+  }
+  return header;
+}
+
 }  // namespace
+
+size_t StateValueBytes(uint8_t value_type, uint32_t num_actions) {
+  if (value_type == kValueInt8 || value_type == kValueInt16) {
+    return size_t{num_actions} * value_type;
+  }
+  return value_type == kValueAction ? 1 : 0;
+}
 
 uint32_t Crc32(const uint8_t* data, size_t size, uint32_t crc) {
   // Nibble-table CRC-32 (16 entries: small in flash, 2 lookups per byte).
@@ -87,16 +131,19 @@ QTableError ParseQTable(const uint8_t* data, size_t size, QTable* out) {
   const uint32_t states = Get32(data + 12);
   const uint16_t actions = Get16(data + 16);
   if (dims == 0 || dims > kMaxStateDims) return QTableError::kBadDims;
+  const size_t value_bytes = StateValueBytes(type, actions);
   if (servos != kNumServos || levels == 0 || levels > kMaxLevels ||
-      actions != IntPow(levels, servos) || (type != kValueInt8 && type != kValueInt16)) {
+      actions != IntPow(levels, servos) || value_bytes == 0) {
     return QTableError::kBadActions;
   }
   if (header != HeaderBytes(dims, levels)) return QTableError::kBadSize;
-  const uint64_t total = uint64_t{header} + uint64_t{states} * actions * type + 4;
+  const uint64_t total = uint64_t{header} + uint64_t{states} * value_bytes + 4;
   if (total != size) return QTableError::kBadSize;
   if (Get16(data + 18) != 0) return QTableError::kBadField;
   const int32_t scale = GetI32(data + 20);
-  if (scale <= 0) return QTableError::kBadField;
+  if (scale <= 0 || (type == kValueAction && scale != kActionTableScaleQ16)) {
+    return QTableError::kBadField;
+  }
   QTable& t = *out;  // filled in place (small stack); valid only once num_states is set
   t.space.num_dims = dims;
   for (int i = 0; i < dims; ++i) {
@@ -109,6 +156,13 @@ QTableError ParseQTable(const uint8_t* data, size_t size, QTable* out) {
     t.space.dim[i].width = Get32(p + 8);
   }
   if (NumStates(t.space) != states) return QTableError::kBadDims;
+  if (type == kValueAction) {
+    // Once here, so ArgmaxAction can return a stored action without a check per decision.
+    const uint8_t* stored = data + header;
+    for (uint32_t s = 0; s < states; ++s) {
+      if (stored[s] >= actions) return QTableError::kBadAction;
+    }
+  }
   const uint8_t* lv = data + kFixedHeader + kDimBytes * dims;
   for (int s = 0; s < kNumServos; ++s) {
     for (int l = 0; l < levels; ++l) {
@@ -125,6 +179,7 @@ QTableError ParseQTable(const uint8_t* data, size_t size, QTable* out) {
 }
 
 int32_t QValue(const QTable& t, uint32_t state, uint16_t action) {
+  if (t.value_type == kValueAction) return t.values[state] == action ? 1 : 0;
   const size_t i = size_t{state} * t.num_actions + action;
   if (t.value_type == kValueInt8) {
     const uint8_t b = t.values[i];
@@ -136,6 +191,7 @@ int32_t QValue(const QTable& t, uint32_t state, uint16_t action) {
 
 uint16_t ArgmaxAction(const QTable& t, uint32_t state) {
   if (state >= t.num_states) return 0;
+  if (t.value_type == kValueAction) return t.values[state];  // validated < num_actions
   // QValue's decoding, one loop per value type (the row is contiguous).
   const size_t first = size_t{state} * t.num_actions;
   uint16_t best = 0;
@@ -175,9 +231,9 @@ size_t QTableBytes(const QTableSpec& spec) {
   if (states == 0 || spec.num_levels == 0 || spec.num_levels > kMaxLevels) return 0;
   if (spec.value_type != kValueInt8 && spec.value_type != kValueInt16) return 0;
   if (spec.scale_q16 <= 0) return 0;
-  const size_t actions = IntPow(spec.num_levels, kNumServos);
+  const uint32_t actions = IntPow(spec.num_levels, kNumServos);
   return HeaderBytes(spec.space.num_dims, spec.num_levels) +
-         size_t{states} * actions * spec.value_type + 4;
+         size_t{states} * StateValueBytes(spec.value_type, actions) + 4;
 }
 
 size_t WriteQTable(const QTableSpec& spec, const int16_t* values, size_t value_count, uint8_t* out,
@@ -189,37 +245,7 @@ size_t WriteQTable(const QTableSpec& spec, const int16_t* values, size_t value_c
       value_count != size_t{states} * actions) {
     return 0;
   }
-  const uint8_t dims = spec.space.num_dims;
-  const size_t header = HeaderBytes(dims, spec.num_levels);
-  out[0] = 'F';
-  out[1] = 'Q';
-  out[2] = 'T';
-  out[3] = 'B';
-  Put16(out + 4, kQTableVersion);
-  Put16(out + 6, static_cast<uint32_t>(header));
-  out[8] = dims;
-  out[9] = spec.value_type;
-  out[10] = kNumServos;
-  out[11] = spec.num_levels;
-  Put32(out + 12, states);
-  Put16(out + 16, actions);
-  Put16(out + 18, 0);
-  Put32(out + 20, AsU32(spec.scale_q16));
-  for (int i = 0; i < dims; ++i) {
-    uint8_t* p = out + kFixedHeader + kDimBytes * static_cast<size_t>(i);
-    const StateDim& d = spec.space.dim[i];
-    p[0] = static_cast<uint8_t>(d.feature);
-    p[1] = d.wrap ? 1 : 0;
-    Put16(p + 2, d.bins);
-    Put32(p + 4, AsU32(d.lo));
-    Put32(p + 8, d.width);
-  }
-  uint8_t* lv = out + kFixedHeader + kDimBytes * dims;
-  for (int s = 0; s < kNumServos; ++s) {
-    for (int l = 0; l < spec.num_levels; ++l) {
-      Put32(lv + 4 * (s * spec.num_levels + l), AsU32(spec.levels_ba[s][l]));
-    }
-  }
+  const size_t header = WriteHeader(spec, states, actions, out);
   uint8_t* v = out + header;
   for (size_t i = 0; i < value_count; ++i) {
     const int16_t x = values[i];
@@ -229,6 +255,31 @@ size_t WriteQTable(const QTableSpec& spec, const int16_t* values, size_t value_c
     } else {
       Put16(v + 2 * i, static_cast<uint16_t>(x));
     }
+  }
+  Put32(out + bytes - 4, Crc32(out, bytes - 4));
+  return bytes;
+}
+
+size_t ActionTableBytes(const QTable& src) {
+  if (src.num_states == 0) return 0;
+  return HeaderBytes(src.space.num_dims, src.num_levels) + size_t{src.num_states} + 4;
+}
+
+size_t WriteActionTable(const QTable& src, uint8_t* out, size_t capacity) {
+  const size_t bytes = ActionTableBytes(src);
+  if (bytes == 0 || bytes > capacity || out == nullptr) return 0;
+  QTableSpec spec;  // src's header as parsed, with the deployable value type and scale
+  spec.space = src.space;
+  spec.value_type = kValueAction;
+  spec.num_levels = src.num_levels;
+  for (int s = 0; s < kNumServos; ++s) {
+    for (int l = 0; l < src.num_levels; ++l) spec.levels_ba[s][l] = src.levels[s][l].Signed();
+  }
+  spec.scale_q16 = kActionTableScaleQ16;
+  const size_t header = WriteHeader(spec, src.num_states, src.num_actions, out);
+  // The firmware's own argmax, so the deployable form decides as src does by construction.
+  for (uint32_t s = 0; s < src.num_states; ++s) {
+    out[header + s] = static_cast<uint8_t>(ArgmaxAction(src, s));
   }
   Put32(out + bytes - 4, Crc32(out, bytes - 4));
   return bytes;

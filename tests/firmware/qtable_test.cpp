@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The Q-table format: round trip, every single-byte corruption rejected, wrong dimensions
-// rejected, argmax ties, CRC check value.
+// rejected, argmax ties, CRC check value; the same for the deployable (action-index) form.
 #include "felis/fw/qtable.hpp"
 
 #include <gtest/gtest.h>
@@ -200,6 +200,157 @@ TEST(QTableTest, PaperSizedTableFitsAndParses) {
   for (uint32_t s = 0; s < 1024; s += 37) EXPECT_EQ(ArgmaxAction(t, s), s % 25);
 }
 
+// ---- The deployable form (value type 3: one action index per state) ----------------------
+
+std::vector<uint8_t> Deployable(const std::vector<uint8_t>& qtable) {
+  QTable src;
+  EXPECT_EQ(ParseQTable(qtable.data(), qtable.size(), &src), QTableError::kOk);
+  std::vector<uint8_t> out(ActionTableBytes(src));
+  EXPECT_EQ(WriteActionTable(src, out.data(), out.size()), out.size());
+  return out;
+}
+
+TEST(ActionTableTest, KeepsEveryStatesArgmaxHeaderAndLevels) {
+  for (const uint8_t type : {kValueInt16, kValueInt8}) {
+    const QTableSpec spec = SmallSpec(type);
+    auto values = Values(8 * 9, type == kValueInt8);
+    // A tie at the row's maximum: the lower action, 2, is the argmax.
+    const int16_t top = type == kValueInt8 ? 127 : 32767;
+    values[5 * 9 + 2] = values[5 * 9 + 6] = top;
+    const auto qtable = Write(spec, values);
+    const auto bytes = Deployable(qtable);
+    EXPECT_EQ(bytes.size(), 24 + 2 * 12 + 4 * 2 * 3 + 8 + 4u);
+    QTable q, t;
+    ASSERT_EQ(ParseQTable(qtable.data(), qtable.size(), &q), QTableError::kOk);
+    ASSERT_EQ(ParseQTable(bytes.data(), bytes.size(), &t), QTableError::kOk);
+    EXPECT_EQ(t.value_type, kValueAction);
+    EXPECT_EQ(t.scale_q16, kActionTableScaleQ16);
+    EXPECT_EQ(t.num_states, 8u);
+    EXPECT_EQ(t.num_actions, 9);
+    EXPECT_EQ(t.num_levels, 3);
+    // Everything before the values but the value type and scale is the source's, byte for byte.
+    for (size_t i = 0; i < 24 + 2 * 12 + 4 * 2 * 3; ++i) {
+      if (i == 9 || (i >= 20 && i < 24)) continue;
+      EXPECT_EQ(bytes[i], qtable[i]) << "header byte " << i;
+    }
+    EXPECT_EQ(ArgmaxAction(q, 5), 2);
+    for (uint32_t s = 0; s < 8; ++s) {
+      EXPECT_EQ(ArgmaxAction(t, s), ArgmaxAction(q, s)) << "state " << s;
+      // QValue is defined: 1 for the stored action, 0 for the others (argmax agrees).
+      for (uint16_t a = 0; a < 9; ++a) {
+        EXPECT_EQ(QValue(t, s, a), a == ArgmaxAction(q, s) ? 1 : 0);
+      }
+    }
+    for (uint16_t a = 0; a < 9; ++a) {
+      for (int servo = 0; servo < kNumServos; ++servo) {
+        EXPECT_EQ(ActionTarget(t, a, servo), ActionTarget(q, a, servo));
+      }
+    }
+    EXPECT_EQ(ArgmaxAction(t, 8), 0);  // out of range: defined, as for Q values
+    // Writing the deployable form of a deployable table gives the same bytes.
+    EXPECT_EQ(Deployable(bytes), bytes);
+  }
+}
+
+TEST(ActionTableTest, WritersRefuseBadInput) {
+  const auto qtable = Write(SmallSpec(kValueInt16), Values(72, false));
+  QTable src;
+  ASSERT_EQ(ParseQTable(qtable.data(), qtable.size(), &src), QTableError::kOk);
+  std::vector<uint8_t> out(ActionTableBytes(src));
+  EXPECT_EQ(WriteActionTable(src, out.data(), out.size() - 1), 0u);
+  EXPECT_EQ(WriteActionTable(src, nullptr, out.size()), 0u);
+  const QTable unparsed;
+  EXPECT_EQ(ActionTableBytes(unparsed), 0u);
+  EXPECT_EQ(WriteActionTable(unparsed, out.data(), out.size()), 0u);
+  // WriteQTable writes Q values only: an action table comes from a parsed one.
+  QTableSpec spec = SmallSpec(kValueInt16);
+  spec.value_type = kValueAction;
+  EXPECT_EQ(QTableBytes(spec), 0u);
+  const auto values = Values(72, true);
+  EXPECT_EQ(WriteQTable(spec, values.data(), values.size(), out.data(), out.size()), 0u);
+  EXPECT_EQ(StateValueBytes(kValueInt8, 25), 25u);
+  EXPECT_EQ(StateValueBytes(kValueInt16, 25), 50u);
+  EXPECT_EQ(StateValueBytes(kValueAction, 25), 1u);
+  EXPECT_EQ(StateValueBytes(4, 25), 0u);
+}
+
+TEST(ActionTableTest, EverySingleByteCorruptionIsRejected) {
+  const auto good = Deployable(Write(SmallSpec(kValueInt16), Values(72, false)));
+  auto bytes = good;
+  QTable t;
+  for (size_t i = 0; i < bytes.size(); ++i) {
+    for (int v = 0; v < 256; ++v) {
+      if (v == good[i]) continue;
+      bytes[i] = static_cast<uint8_t>(v);
+      ASSERT_NE(ParseQTable(bytes.data(), bytes.size(), &t), QTableError::kOk)
+          << "byte " << i << " = " << v;
+      EXPECT_EQ(t.num_states, 0u);
+    }
+    bytes[i] = good[i];
+  }
+  EXPECT_NE(ParseQTable(good.data(), good.size() - 1, &t), QTableError::kOk);
+  auto longer = good;
+  longer.push_back(0);
+  EXPECT_NE(ParseQTable(longer.data(), longer.size(), &t), QTableError::kOk);
+}
+
+TEST(ActionTableTest, OutOfRangeActionIsRejectedEvenWithAValidCrc) {
+  const auto good = Deployable(Write(SmallSpec(kValueInt16), Values(72, false)));
+  const size_t values = 24 + 2 * 12 + 4 * 2 * 3;
+  QTable t;
+  for (const size_t state : {size_t{0}, size_t{3}, size_t{7}}) {
+    for (const int action : {9, 10, 255}) {  // 9 actions: 0..8 are valid
+      auto b = good;
+      b[values + state] = static_cast<uint8_t>(action);
+      Reseal(&b);
+      EXPECT_EQ(ParseQTable(b.data(), b.size(), &t), QTableError::kBadAction)
+          << "state " << state << " action " << action;
+      EXPECT_EQ(t.num_states, 0u);
+    }
+    auto b = good;
+    b[values + state] = 8;  // the last valid action is accepted
+    Reseal(&b);
+    EXPECT_EQ(ParseQTable(b.data(), b.size(), &t), QTableError::kOk);
+    EXPECT_EQ(ArgmaxAction(t, static_cast<uint32_t>(state)), 8);
+  }
+  auto b = good;
+  b[20] = 1;  // scale 1.0 + 2^-16: an action table's scale is fixed
+  Reseal(&b);
+  EXPECT_EQ(ParseQTable(b.data(), b.size(), &t), QTableError::kBadField);
+  b = good;
+  b[9] = kValueInt8;  // the same bytes read as Q values: the size no longer matches
+  Reseal(&b);
+  EXPECT_EQ(ParseQTable(b.data(), b.size(), &t), QTableError::kBadSize);
+  b = good;
+  b[9] = 4;  // an unknown value type
+  Reseal(&b);
+  EXPECT_EQ(ParseQTable(b.data(), b.size(), &t), QTableError::kBadActions);
+}
+
+// The table of tests/target/firmware_core_test.cpp: the same bytes on the host and the target
+// (the target test checks the same CRC-32 of its deployable form).
+constexpr uint32_t kTargetDeployableCrc = 0x2144DF1Cu;
+
+TEST(ActionTableTest, TargetTestTableHasTheTargetsBytes) {
+  QTableSpec spec;
+  spec.space.num_dims = 1;
+  spec.space.dim[0] = StateDim{Feature::kPsi, true, 4, INT32_MIN, 0x40000000u};
+  spec.value_type = kValueInt16;
+  spec.num_levels = 5;
+  for (int s = 0; s < kNumServos; ++s) {
+    for (int l = 0; l < 5; ++l) spec.levels_ba[s][l] = (l - 2) * 0x20000000;
+  }
+  std::vector<int16_t> v(100);
+  for (int i = 0; i < 100; ++i) v[i] = static_cast<int16_t>((i * 37) % 101 - 50);
+  v[2 * 25 + 7] = 900;
+  v[2 * 25 + 3] = 900;
+  const auto bytes = Deployable(Write(spec, v));
+  ASSERT_EQ(bytes.size(), 24 + 12 + 4 * 2 * 5 + 4 + 4u);
+  const uint8_t want_actions[4] = {19, 5, 3, 15};
+  for (int s = 0; s < 4; ++s) EXPECT_EQ(bytes[76 + s], want_actions[s]) << "state " << s;
+  EXPECT_EQ(Crc32(bytes.data(), bytes.size()), kTargetDeployableCrc);
+}
+
 }  // namespace
 }  // namespace felis::fw
 
@@ -227,7 +378,7 @@ TEST(QTableTest, RandomResealedHeadersNeverGiveAnOutOfBoundsTable) {
     if (ParseQTable(b.data(), b.size(), &t) != QTableError::kOk) continue;
     ++accepted;
     const size_t end = static_cast<size_t>(t.values - b.data()) +
-                       size_t{t.num_states} * t.num_actions * t.value_type;
+                       size_t{t.num_states} * StateValueBytes(t.value_type, t.num_actions);
     ASSERT_EQ(end + 4, b.size());
     ASSERT_EQ(NumStates(t.space), t.num_states);
     for (uint32_t s = 0; s < t.num_states; ++s) ASSERT_LT(ArgmaxAction(t, s), t.num_actions);

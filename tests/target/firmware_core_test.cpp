@@ -91,6 +91,7 @@ void State(felis::target::Checker& c) {
 
 // A small table, written and parsed on the target; every single-byte corruption refused.
 uint8_t g_table[512];
+size_t g_table_bytes = 0;
 int16_t g_values[4 * 25];
 
 void Table(felis::target::Checker& c) {
@@ -106,6 +107,7 @@ void Table(felis::target::Checker& c) {
   g_values[2 * 25 + 7] = 900;  // state 2: action 7 wins...
   g_values[2 * 25 + 3] = 900;  // ...unless a tie, which goes to the lower index: 3
   const size_t n = fw::WriteQTable(spec, g_values, 100, g_table, sizeof g_table);
+  g_table_bytes = n;
   c.ExpectEq(static_cast<int64_t>(n), 24 + 12 + 4 * 2 * 5 + 2 * 100 + 4, "table size");
   fw::QTable t;
   c.Expect(fw::ParseQTable(g_table, n, &t) == fw::QTableError::kOk, "written table parses");
@@ -124,6 +126,46 @@ void Table(felis::target::Checker& c) {
   c.Expect(fw::ParseQTable(g_table, n - 1, &t) != fw::QTableError::kOk, "truncation refused");
 }
 
+// The deployable form (one action per state) of Table's table, written and parsed on the
+// target. Its CRC-32 is the one the host computes for the same table (tests/firmware/
+// qtable_test.cpp, TargetTestTableHasTheTargetsBytes): the same bytes on both.
+constexpr uint32_t kDeployableCrc = 0x2144DF1Cu;
+uint8_t g_deployable[128];
+
+void DeployableTable(felis::target::Checker& c) {
+  fw::QTable q, t;
+  c.Expect(fw::ParseQTable(g_table, g_table_bytes, &q) == fw::QTableError::kOk,
+           "source table parses");
+  const size_t n = fw::WriteActionTable(q, g_deployable, sizeof g_deployable);
+  c.ExpectEq(static_cast<int64_t>(n), 24 + 12 + 4 * 2 * 5 + 4 + 4, "deployable size");
+  c.ExpectEq(fw::WriteActionTable(q, g_deployable, n - 1), 0, "too small a buffer refused");
+  c.ExpectEq(fw::Crc32(g_deployable, n), kDeployableCrc, "deployable bytes as on the host");
+  c.Expect(fw::ParseQTable(g_deployable, n, &t) == fw::QTableError::kOk, "deployable parses");
+  c.ExpectEq(t.value_type, fw::kValueAction, "value type action index");
+  bool same = true;
+  for (uint32_t s = 0; s < 4; ++s) same = same && fw::ArgmaxAction(t, s) == fw::ArgmaxAction(q, s);
+  c.Expect(same, "deployable argmax equals the Q values' at every state");
+  c.ExpectEq(fw::ArgmaxAction(t, 2), 3, "stored tie-break: the lowest action");
+  c.ExpectEq(fw::QValue(t, 2, 3), 1, "QValue 1 at the stored action");
+  c.ExpectEq(fw::QValue(t, 2, 7), 0, "QValue 0 elsewhere");
+  bool all_refused = true;
+  for (size_t i = 0; i < n; ++i) {
+    for (uint8_t flip = 1; flip != 0; flip = static_cast<uint8_t>(flip << 1)) {
+      g_deployable[i] ^= flip;
+      all_refused = all_refused && fw::ParseQTable(g_deployable, n, &t) != fw::QTableError::kOk;
+      g_deployable[i] ^= flip;
+    }
+  }
+  c.Expect(all_refused, "every single-bit corruption of the deployable form refused");
+  // Action 25 of 25 in state 1, CRC re-sealed: only the range check can refuse it.
+  constexpr size_t kValuesAt = 24 + 12 + 4 * 2 * 5;
+  g_deployable[kValuesAt + 1] = 25;
+  const uint32_t crc = fw::Crc32(g_deployable, n - 4);
+  for (int k = 0; k < 4; ++k) g_deployable[n - 4 + k] = static_cast<uint8_t>(crc >> (8 * k));
+  c.Expect(fw::ParseQTable(g_deployable, n, &t) == fw::QTableError::kBadAction,
+           "out-of-range action with a valid CRC refused");
+}
+
 }  // namespace
 
 int main() {
@@ -132,5 +174,6 @@ int main() {
   Math(check);
   State(check);
   Table(check);
+  DeployableTable(check);
   return check.Finish();
 }
