@@ -9,6 +9,7 @@ add_executable(felis
   felis/cmd_params.cpp
   felis/cmd_train.cpp
   felis/cmd_eval.cpp
+  felis/cmd_export.cpp
   felis/cmd_improve.cpp
   felis/improve_checkpoint.cpp
   felis/initial_conditions.cpp

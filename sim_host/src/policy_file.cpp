@@ -31,6 +31,8 @@ const char* QTableErrorName(fw::QTableError error) {
       return "invalid action set";
     case fw::QTableError::kBadField:
       return "invalid header field";
+    case fw::QTableError::kBadAction:
+      return "stored action out of range";
   }
   return "unknown error";
 }
@@ -68,6 +70,38 @@ Policy PolicyFromBytes(std::vector<uint8_t> bytes, const std::string& origin,
     }
   }
   return p;
+}
+
+bool HoldsQValues(const Policy& policy) {
+  return policy.table.value_type != fw::kValueAction;
+}
+
+void RequireQValues(const Policy& policy, const std::string& purpose) {
+  if (!HoldsQValues(policy)) {
+    throw std::runtime_error(policy.origin +
+                             ": a deployable table: it holds actions only, no Q values; " +
+                             purpose + " needs the Q-value table it was exported from");
+  }
+}
+
+std::vector<uint8_t> DeployablePolicy(const Policy& policy) {
+  std::vector<uint8_t> out(fw::ActionTableBytes(policy.table));
+  if (out.empty() || fw::WriteActionTable(policy.table, out.data(), out.size()) != out.size()) {
+    throw std::logic_error(policy.origin + ": the deployable form could not be written");
+  }
+  // Equal by construction (the writer stores the firmware's own argmax); checked, since a
+  // deployable file that decided differently would fly untested actions.
+  fw::QTable check;
+  if (fw::ParseQTable(out.data(), out.size(), &check) != fw::QTableError::kOk) {
+    throw std::logic_error(policy.origin + ": the deployable form does not parse");
+  }
+  for (uint32_t s = 0; s < policy.table.num_states; ++s) {
+    if (fw::ArgmaxAction(check, s) != fw::ArgmaxAction(policy.table, s)) {
+      throw std::logic_error(policy.origin + ": the deployable form changed the action of state " +
+                             std::to_string(s));
+    }
+  }
+  return out;
 }
 
 Policy LoadPolicy(const std::string& name_or_path, const RobotParams& params) {

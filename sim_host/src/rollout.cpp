@@ -44,6 +44,7 @@ double RolloutCostDeg(const LandingReport& landing) {
 std::vector<uint8_t> ImproveTable(const Policy& policy, const std::vector<RolloutDrop>& drops,
                                   const RolloutConfig& cfg, const ControllerParams& controller,
                                   ImproveStats* stats) {
+  RequireQValues(policy, "rollout improvement");  // it rebuilds each row from the Q values
   const fw::QTable& t = policy.table;
   const size_t actions = t.num_actions;
   // Per state: samples and summed cost per action, in drop order (so sums are reproducible).
@@ -122,6 +123,7 @@ RolloutImprover::RolloutImprover(const RobotParams& params, const RolloutConfig&
       policy_(PolicyFromBytes(std::move(policy_bytes), "table to improve", params)),
       sampler_(std::move(sampler)),
       params_sampler_(std::move(params_sampler)) {
+  RequireQValues(policy_, "rollout improvement");
   if (cfg.drops < 1 || cfg.iterations < 1 || cfg.min_samples < 1 || !(cfg.margin_deg >= 0)) {
     throw std::invalid_argument("rollout config: drops, iterations, min_samples >= 1, margin >= 0");
   }
@@ -131,6 +133,7 @@ void RolloutImprover::Restore(int iteration, std::vector<uint8_t> policy_bytes,
                               std::vector<RolloutDrop> drops, std::vector<RolloutDrop> history,
                               std::vector<ImproveStats> stats) {
   policy_ = PolicyFromBytes(std::move(policy_bytes), "checkpoint table", params_);
+  RequireQValues(policy_, "rollout improvement");
   iteration_ = iteration;
   drops_ = std::move(drops);
   history_ = std::move(history);

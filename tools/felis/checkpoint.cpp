@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -30,21 +31,28 @@ void WriteFileAtomic(const std::string& path, const std::string& bytes) {
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) throw std::runtime_error(tmp + ": cannot write: " + std::strerror(errno));
+  // A failure leaves neither a partial file at `path` nor the temporary one behind.
+  auto fail = [&tmp](const std::string& what, int err) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(what + ": " + std::strerror(err));
+  };
   size_t off = 0;
   while (off < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + off, bytes.size() - off);
     if (n <= 0) {
+      const int err = n < 0 ? errno : ENOSPC;  // a zero-byte write: the disk is full
       ::close(fd);
-      throw std::runtime_error(tmp + ": write failed: " + std::strerror(errno));
+      fail(tmp + ": write failed", err);
     }
     off += static_cast<size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    throw std::runtime_error(tmp + ": flush failed: " + std::strerror(errno));
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    fail(tmp + ": flush failed", err);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error(path + ": rename failed: " + std::strerror(errno));
-  }
+  if (::close(fd) != 0) fail(tmp + ": flush failed", errno);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail(path + ": rename failed", errno);
 }
 
 std::string LearningCsv(const std::vector<felis::sim::EpisodeResult>& history) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "checkpoint.hpp"
 #include "commands.hpp"
@@ -38,7 +39,8 @@ double Median(std::vector<double> v) {
 
 Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
   auto o = std::make_shared<ImproveOptions>();
-  app.add_option("--policy", o->policy, "table to improve: paper, extended or a file")
+  app.add_option("--policy", o->policy,
+                 "table to improve: paper, extended or a Q-value table file (not a deployable one)")
       ->capture_default_str();
   app.add_option("--drops", o->cfg.drops,
                  "training drops per iteration (any roll, |pitch| <= 15 deg, 10 % robot "
@@ -88,7 +90,9 @@ Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
       // with the new total.
       if (iterations->count() > 0) meta.cfg.iterations = o->cfg.iterations;
     } else {
-      start = sim::LoadPolicy(o->policy, params).bytes;  // a bad table fails before any work
+      sim::Policy policy = sim::LoadPolicy(o->policy, params);  // a bad table fails before any work
+      sim::RequireQValues(policy, "felis improve");
+      start = std::move(policy.bytes);
     }
     const bool noise = meta.sensor_noise;
     auto sampler = [](uint64_t seed) { return sim::RandomOrientation(seed); };

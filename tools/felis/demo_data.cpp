@@ -236,9 +236,13 @@ json BuildPolicyMapJson(const sim::Policy& policy, const std::string& name) {
   const fw::QTable& t = policy.table;
   constexpr int kBins = 32;
   const double scale = t.scale_q16 / 65536.0;
+  // A deployable table keeps only the actions: no values to map, and its never-trained states
+  // (all values equal in the source) look like any other state choosing action 0.
+  const bool has_values = sim::HoldsQValues(policy);
   json out = {{"name", name},
               {"available", true},
               {"origin", policy.origin},
+              {"has_values", has_values},
               {"bins", kBins},
               {"levels", t.num_levels},
               {"num_states", t.num_states},
@@ -260,11 +264,11 @@ json BuildPolicyMapJson(const sim::Policy& policy, const std::string& name) {
       const uint16_t a = fw::ArgmaxAction(t, state);
       out["action"].push_back(a);
       // A row whose actions are all equal has no preference (never updated in training).
-      bool flat = true;
+      bool flat = has_values;
       for (uint16_t b = 1; b < t.num_actions && flat; ++b)
         flat = fw::QValue(t, state, b) == fw::QValue(t, state, 0);
       out["flat"].push_back(flat ? 1 : 0);
-      out["value"].push_back(Round(fw::QValue(t, state, a) * scale, 1e4));
+      out["value"].push_back(has_values ? Round(fw::QValue(t, state, a) * scale, 1e4) : 0.0);
     }
   }
   return out;

@@ -32,6 +32,9 @@ int main(int argc, char** argv) {
                                       "search open-loop actions for the best landing: "
                                       "the physical bound of a drop");
   add(plan, felis::tools::AddPlanCommand(*plan, common));
+  CLI::App* export_cmd = app.add_subcommand(
+      "export", "write a table's deployable form: one action per state, for the MCU's flash");
+  add(export_cmd, felis::tools::AddExportCommand(*export_cmd, common));
   CLI::App* demo = app.add_subcommand("demo", "fly, evaluate and write the report page");
   add(demo, felis::tools::AddDemoCommand(*demo, common));
   CLI::App* plant = app.add_subcommand("plant", "the plant as the robot's servos + IMU on CAN");

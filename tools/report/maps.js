@@ -172,10 +172,13 @@ function renderPolicyMaps(data, container, tip) {
     legend.className = 'map-legend';
     row.append(legend);
     const flat = (s) => map.flat[s] === 1;
+    // A deployable table (actions only) has no values: its value map is left blank.
+    const hasValues = map.has_values !== false;
     const geo = drawMap(canvases[0], map, 'greedy action',
                         (s) => (flat(s) ? NO_PREFERENCE_RGB : actionRgb(map.action[s], map.levels)), mine);
-    drawMap(canvases[1], map, `its value (${vmin.toFixed(2)} … ${vmax.toFixed(2)})`,
-            (s) => (flat(s) ? NO_PREFERENCE_RGB : valueRgb((map.value[s] - vmin) / (vmax - vmin || 1))), mine);
+    drawMap(canvases[1], map,
+            hasValues ? `its value (${vmin.toFixed(2)} … ${vmax.toFixed(2)})` : 'no values (deployable table: actions only)',
+            (s) => (flat(s) || !hasValues ? NO_PREFERENCE_RGB : valueRgb((map.value[s] - vmin) / (vmax - vmin || 1))), mine);
     drawActionLegend(legend, map);
     for (const c of canvases) {
       c.addEventListener('mousemove', (e) => {
@@ -189,7 +192,7 @@ function renderPolicyMaps(data, container, tip) {
         tip.style.top = `${e.clientY + 14}px`;
         tip.textContent = `psi ${-180 + ip * w}…${-180 + (ip + 1) * w}°, theta ${-180 + it * w}…${-180 + (it + 1) * w}°\n`;
         tip.innerText = tip.textContent + `action ${a}: servo 1 → ${map.levels_deg[0][Math.floor(a / map.levels)]}°, ` +
-          `servo 2 → ${map.levels_deg[1][a % map.levels]}°\nvalue ${map.value[s].toFixed(3)}`;
+          `servo 2 → ${map.levels_deg[1][a % map.levels]}°` + (hasValues ? `\nvalue ${map.value[s].toFixed(3)}` : '');
       });
       c.addEventListener('mouseleave', () => { tip.hidden = true; });
     }

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Policy tables on the host: export a float Q-table into the firmware's quantized format
-// (firmware/include/felis/fw/qtable.hpp), and load one for flight with errors a person can act
-// on. "paper" and "extended" name the committed default policies under config/policies/.
+// (firmware/include/felis/fw/qtable.hpp), write its deployable form (one action per state),
+// and load either form for flight with errors a person can act on. "paper" and "extended" name
+// the committed default policies under config/policies/.
 #pragma once
 
 #include <cstdint>
@@ -32,6 +33,17 @@ Policy PolicyFromBytes(std::vector<uint8_t> bytes, const std::string& origin,
 // row's greedy action, else to int16.
 std::vector<uint8_t> ExportPolicy(const fw::StateSpace& space, const std::vector<double>& q,
                                   const ControllerParams& controller);
+
+// False for a deployable (action-index) table: it flies like any other, but its QValue is only
+// 1 for the stored action and 0 for the rest, so nothing may learn from its values.
+bool HoldsQValues(const Policy& policy);
+// Throws std::runtime_error naming the file when it is a deployable table; `purpose` says
+// what needed the values ("felis improve").
+void RequireQValues(const Policy& policy, const std::string& purpose);
+
+// The deployable form of the table (fw::WriteActionTable): per state the action the firmware's
+// ArgmaxAction picks, checked state by state after writing.
+std::vector<uint8_t> DeployablePolicy(const Policy& policy);
 
 const char* QTableErrorName(fw::QTableError error);
 
