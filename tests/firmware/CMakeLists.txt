@@ -15,9 +15,10 @@ target_link_libraries(felis_fw_test_support PUBLIC felis_firmware PRIVATE felis_
 add_executable(felis_fw_tests
   fixed_test.cpp fixed_math_test.cpp state_test.cpp qtable_test.cpp pd_test.cpp
   estimator_test.cpp controller_test.cpp golden_test.cpp runner_test.cpp constants_test.cpp
-  exactness_test.cpp)
+  exactness_test.cpp deployable_policy_test.cpp)
 target_include_directories(felis_fw_tests PRIVATE ${FELIS_FIXMATH_INCLUDE})
-target_compile_definitions(felis_fw_tests PRIVATE FELIS_ROBOT_JSON="${FELIS_CONFIG_DIR}/robot.json")
+target_compile_definitions(felis_fw_tests PRIVATE FELIS_ROBOT_JSON="${FELIS_CONFIG_DIR}/robot.json"
+                           FELIS_POLICIES_DIR="${FELIS_CONFIG_DIR}/policies")
 target_link_libraries(felis_fw_tests PRIVATE felis_fw_test_support felis_hal ${FELIS_FIXMATH_LIB}
                                              GTest::gtest_main felis_warnings)
 gtest_discover_tests(felis_fw_tests TEST_PREFIX "fw." PROPERTIES LABELS firmware)

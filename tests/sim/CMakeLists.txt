@@ -18,6 +18,21 @@ add_test(NAME felis_drop_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:feli
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli -P ${CMAKE_CURRENT_SOURCE_DIR}/drop_cli.cmake)
 set_tests_properties(felis_drop_cli PROPERTIES LABELS "sim;cli")
 
+# felis export: the deployable form (one action per state); errors, no partial files.
+add_test(NAME felis_export_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/export -DPOLICIES=${CMAKE_SOURCE_DIR}/config/policies
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/export_cli.cmake)
+# The committed config/policies/*.fpol are what `felis export` writes from the *.qtab today.
+add_test(NAME felis_export_matches_committed COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/export_committed -DCOMMITTED=ON
+         -DPOLICIES=${CMAKE_SOURCE_DIR}/config/policies -P ${CMAKE_CURRENT_SOURCE_DIR}/export_cli.cmake)
+# The deployable files fly as their Q-value tables: felis eval and drop JSON byte for byte.
+add_test(NAME felis_deployable_policy_eval_drop_same COMMAND ${CMAKE_COMMAND}
+         -DFELIS=$<TARGET_FILE:felis> -DPOLICIES=${CMAKE_SOURCE_DIR}/config/policies
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/deployable_flight.cmake)
+set_tests_properties(felis_export_cli felis_export_matches_committed
+                     felis_deployable_policy_eval_drop_same PROPERTIES LABELS "sim;cli" TIMEOUT 300)
+
 # ---- MuJoCo cross-engine tests (owner: mj; tests/sim/mujoco builds test_cross_engine.cpp) ----
 if(TARGET felis_mujoco)
   add_subdirectory(mujoco)
