@@ -26,18 +26,22 @@ endforeach()
 
 # ---- The firmware image felis-fw.elf -------------------------------------------------------
 # The policy table embedded in flash, converted at build time (toolchain/embed_blob.py):
-#   1. -DFELIS_DEFAULT_POLICY=<table file> if given, else config/policies/paper.qtab (the
-#      trained default, issue 4) if committed;
-#   2. else the table of the firmware tests' golden fall (tests/data/golden_fall_180.bin
+#   1. -DFELIS_DEFAULT_POLICY=<table file> if given (either form), else
+#      config/policies/extended.fpol if committed: the extended policy's deployable form (one
+#      action per state, 6528 B; its Q-value table, 320 KB, does not fit the 64 KB flash);
+#   2. else config/policies/paper.qtab (the trained paper-mode Q-value table, 51 KB);
+#   3. else the table of the firmware tests' golden fall (tests/data/golden_fall_180.bin
 #      carries the table the host ran it with);
-#   3. else a deterministic synthetic table generated from the documented format
+#   4. else a deterministic synthetic table generated from the documented format
 #      (toolchain/gen_synthetic_policy.py), so a tree without data still builds.
-set(FELIS_DEFAULT_POLICY "" CACHE FILEPATH "Q-table file embedded in felis-fw.elf (empty: auto)")
+set(FELIS_DEFAULT_POLICY "" CACHE FILEPATH "policy table embedded in felis-fw.elf (empty: auto)")
 set(policy_src ${CMAKE_CURRENT_BINARY_DIR}/gen/default_policy.cpp)
 set(policy_golden ${CMAKE_SOURCE_DIR}/tests/data/golden_fall_180.bin)
 set(embed_args)
 if(NOT FELIS_DEFAULT_POLICY STREQUAL "")
   set(policy_bin ${FELIS_DEFAULT_POLICY})
+elseif(EXISTS ${CMAKE_SOURCE_DIR}/config/policies/extended.fpol)
+  set(policy_bin ${CMAKE_SOURCE_DIR}/config/policies/extended.fpol)
 elseif(EXISTS ${CMAKE_SOURCE_DIR}/config/policies/paper.qtab)
   set(policy_bin ${CMAKE_SOURCE_DIR}/config/policies/paper.qtab)
 elseif(EXISTS ${policy_golden})
