@@ -31,9 +31,10 @@ endforeach()
 # felis-fw.elf flies: the flight loop (hal/canbus) on the board's frame port with the policy
 # embedded in flash. felis-fw-selftest.elf runs the controller self-test on the same policy and
 # exits with its status (a boot check that needs no bus).
-# The policy: -DFELIS_DEFAULT_POLICY=<table file>, by default the committed paper policy
-# (config/policies/README.md), converted by toolchain/embed_blob.py.
-set(FELIS_DEFAULT_POLICY "${CMAKE_SOURCE_DIR}/config/policies/paper.qtab"
+# The policy: -DFELIS_DEFAULT_POLICY=<table file> (either form, config/policies/README.md), by
+# default the committed extended policy in its deployable form (6.5 KB: one action per state),
+# converted by toolchain/embed_blob.py.
+set(FELIS_DEFAULT_POLICY "${CMAKE_SOURCE_DIR}/config/policies/extended.fpol"
     CACHE FILEPATH "Policy table file embedded in the Cortex-M images")
 if(NOT EXISTS ${FELIS_DEFAULT_POLICY})
   message(FATAL_ERROR "FELIS_DEFAULT_POLICY: no file ${FELIS_DEFAULT_POLICY}")
@@ -49,12 +50,12 @@ add_custom_command(OUTPUT ${policy_src}
   VERBATIM)
 add_library(felis_cortexm_policy OBJECT ${policy_src})
 
-felis_add_image(felis-fw CONSOLE uart REPORT_ALWAYS
+felis_add_image(felis-fw CONSOLE uart REPORT_ALWAYS BUDGET
   SOURCES app/flight_main.cpp $<TARGET_OBJECTS:felis_cortexm_policy>
   LIBS felis_hal_canbus felis_can_codec felis_firmware)
 target_include_directories(felis-fw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app)
 
-felis_add_image(felis-fw-selftest CONSOLE uart REPORT_ALWAYS
+felis_add_image(felis-fw-selftest CONSOLE uart REPORT_ALWAYS BUDGET
   SOURCES app/self_test_main.cpp app/self_test.cpp $<TARGET_OBJECTS:felis_cortexm_policy>
   LIBS felis_firmware)
 target_include_directories(felis-fw-selftest PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app)
