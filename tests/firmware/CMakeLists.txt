@@ -42,5 +42,17 @@ add_custom_target(felis_golden_files
           ${FELIS_TEST_DATA_DIR}/golden_fall_180.bin
   COMMAND felis_golden_gen ${FELIS_TEST_DATA_DIR}/fall_90.csv
           ${FELIS_TEST_DATA_DIR}/golden_fall_90.bin
-  DEPENDS felis_golden_gen
-  COMMENT "Regenerating tests/data/golden_fall_*.bin")
+  COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis> -DGEN=$<TARGET_FILE:felis_golden_gen>
+          -DTABLE=${CMAKE_SOURCE_DIR}/config/policies/extended.fpol -DDATA=${FELIS_TEST_DATA_DIR}
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/golden_extended -DWRITE=1
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/golden_extended.cmake
+  DEPENDS felis_golden_gen felis
+  COMMENT "Regenerating tests/data/golden_*.bin")
+# The extended-policy golden falls are what the plant and the controller give today.
+add_test(NAME fw_golden_extended_reproduces
+         COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
+                 -DGEN=$<TARGET_FILE:felis_golden_gen>
+                 -DTABLE=${CMAKE_SOURCE_DIR}/config/policies/extended.fpol
+                 -DDATA=${FELIS_TEST_DATA_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/golden_extended
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/golden_extended.cmake)
+set_tests_properties(fw_golden_extended_reproduces PROPERTIES LABELS "firmware;sim" TIMEOUT 300)

@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: MIT
-// felis_golden_gen TRACE.csv OUT.bin: run the controller through a recorded fall with the
-// golden table and write the golden-vector file (golden_format.hpp, tests/data/README.md).
+// felis_golden_gen TRACE.csv OUT.bin [TABLE]: run the controller through a recorded fall with
+// a table (default: the synthetic golden table) and write the golden-vector file
+// (golden_format.hpp, tests/data/README.md).
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <iterator>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "felis/fw/qtable.hpp"
 #include "golden_make.hpp"
@@ -11,14 +16,25 @@
 #include "trace.hpp"
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::cerr << "usage: felis_golden_gen TRACE.csv OUT.bin\n";
+  if (argc != 3 && argc != 4) {
+    std::cerr << "usage: felis_golden_gen TRACE.csv OUT.bin [TABLE]\n";
     return 2;
   }
   try {
     const auto rows = felis::test::ReadTrace(argv[1]);
-    const auto table =
-        felis::test::SyntheticPaperTable(felis::test::kGoldenSeed, felis::fw::kValueInt8);
+    std::vector<uint8_t> table;
+    if (argc == 4) {
+      std::ifstream in(argv[3], std::ios::binary);
+      table.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+      felis::fw::QTable parsed;
+      if (!in.good() && !in.eof()) throw std::runtime_error(std::string("cannot read ") + argv[3]);
+      if (felis::fw::ParseQTable(table.data(), table.size(), &parsed) !=
+          felis::fw::QTableError::kOk) {
+        throw std::runtime_error(std::string(argv[3]) + ": not a valid policy table");
+      }
+    } else {
+      table = felis::test::SyntheticPaperTable(felis::test::kGoldenSeed, felis::fw::kValueInt8);
+    }
     const auto file = felis::test::MakeGolden(rows, table);
     std::ofstream out(argv[2], std::ios::binary);
     out.write(reinterpret_cast<const char*>(file.data()),

@@ -9,8 +9,9 @@ executed guest instructions, tests/bench/target/insncount.c, built here with the
 
 Per preset it (re)builds the tree (cmake --preset P; cmake --build --preset P), reads the
 size/stack report of felis-fw.elf (bin/felis-fw.size.json, written POST_BUILD by
-toolchain/size_report.py) and runs the golden-vector replay image (a recorded fall through
-Controller::Step, the same run ctest checks bit for bit) with the plugin. Each Step() is
+toolchain/size_report.py) and runs the golden-vector replay image (recorded falls through
+Controller::Step, the same runs ctest checks bit for bit; by default the extended policy's
+closed-loop falls from four starts, tests/data/golden_extended_*.bin) with the plugin. Each Step() is
 bracketed by marker calls and tagged held / falling (no policy decision) / policy / landed;
 the markers' own overhead (an empty region) is subtracted, so the figures are the
 instructions of Step() itself, callees included.
@@ -20,6 +21,7 @@ prints both side by side: the before/after of a change in one run.
 --selftest only checks the plugin: a 100-NOP region must count exactly 100 (ctest smoke run).
 """
 import argparse
+import glob
 import json
 import os
 import re
@@ -92,6 +94,35 @@ def corrected(stats, kind):
     return n, total / n - calib, lo - calib, hi - calib
 
 
+def default_falls(bindir, root):
+    """The extended-policy closed-loop falls when the tree has them, else the tree's bench fall
+    (an older revision measured with --baseline)."""
+    extended = sorted(glob.glob(os.path.join(root, "tests", "data", "golden_extended_*.bin")))
+    if extended:
+        return extended
+    with open(os.path.join(bindir, "target_golden_replay.args"), encoding="utf-8") as f:
+        return f.read().split()
+
+
+def merge(a, b):
+    """Sums per-kind (n, sum, min, max) over several runs."""
+    out = dict(a)
+    for k, (n, total, lo, hi) in b.items():
+        if k in out:
+            n0, t0, lo0, hi0 = out[k]
+            out[k] = (n0 + n, t0 + total, min(lo0, lo), max(hi0, hi))
+        else:
+            out[k] = (n, total, lo, hi)
+    return out
+
+
+def merge_profile(a, b):
+    counts = {}
+    for count, sym in a + b:
+        counts[sym] = counts.get(sym, 0) + count
+    return sorted(((c, s) for s, c in counts.items()), reverse=True)[:max(len(a), len(b))]
+
+
 def selftest(build_dir, plugin):
     elf = os.path.join(build_dir, "bin", "target_insncount_selftest.elf")
     stats, _, _ = run_counted(build_dir, plugin, elf)
@@ -101,7 +132,7 @@ def selftest(build_dir, plugin):
     return 0 if n == 5 and lo == 100 and hi == 100 else 1
 
 
-def bench(preset, build_dir, plugin, do_build, profile, root=ROOT, label=None):
+def bench(preset, build_dir, plugin, do_build, profile, root=ROOT, label=None, falls=None):
     label = label or preset
     if do_build:
         if not os.path.exists(os.path.join(build_dir, "CMakeCache.txt")):
@@ -113,9 +144,13 @@ def bench(preset, build_dir, plugin, do_build, profile, root=ROOT, label=None):
     with open(os.path.join(bindir, "felis-fw.size.json"), encoding="utf-8") as f:
         size = json.load(f)
     replay = os.path.join(bindir, "target_golden_replay.elf")
-    with open(os.path.join(bindir, "target_golden_replay.args"), encoding="utf-8") as f:
-        replay_args = f.read().split()
-    stats, _, prof = run_counted(build_dir, plugin, replay, replay_args, profile)
+    falls = falls or default_falls(bindir, root)
+    stats, prof = {}, []
+    for fall in falls:
+        one, _, one_prof = run_counted(build_dir, plugin, replay, [fall], profile)
+        stats = merge(stats, one)
+        prof = merge_profile(prof, one_prof)
+    print(f"[{label}] falls: {', '.join(os.path.basename(f) for f in falls)}")
     rows = {k: corrected(stats, k) for k in ("held", "falling", "policy", "landed")}
     n_f, mean_f, _, _ = rows["falling"]
     n_p, mean_p, _, _ = rows["policy"]
@@ -179,6 +214,9 @@ def main():
     ap.add_argument("--json", help="write the figures to this file")
     ap.add_argument("--baseline", metavar="REV",
                     help="also measure git revision REV and print before/after")
+    ap.add_argument("--falls", nargs="*", metavar="GOLDEN",
+                    help="golden falls to replay (default: tests/data/golden_extended_*.bin, "
+                    "the extended policy's closed-loop falls from several starts)")
     ap.add_argument("--profile", type=int, default=0, metavar="N",
                     help="also print the N functions Step() spends most instructions in")
     args = ap.parse_args()
@@ -186,8 +224,9 @@ def main():
         build_dir = os.path.abspath(args.build_dir)
         return selftest(build_dir, build_plugin(os.path.join(build_dir, "bench")))
     plugin = build_plugin(os.path.join(ROOT, "build", "target-bench"))
-    results = [bench(p, os.path.join(ROOT, "build", p), plugin, not args.no_build, args.profile)
-               for p in args.presets]
+    falls = [os.path.abspath(f) for f in args.falls] if args.falls else None
+    results = [bench(p, os.path.join(ROOT, "build", p), plugin, not args.no_build, args.profile,
+                     falls=falls) for p in args.presets]
     if args.baseline:
         src = export_revision(args.baseline)
         base = [bench(p, os.path.join(src, "build", p), plugin, True, 0, root=src,
