@@ -29,7 +29,5 @@ target_include_directories(felis_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_compile_options(felis_firmware PRIVATE -fno-exceptions -fno-rtti)
 target_link_libraries(felis_firmware PRIVATE felis_warnings)
 
-# The CAN codec (issue 6) lives in firmware/can/, owned by the CAN work.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/can/CMakeLists.txt)
-  add_subdirectory(can)
-endif()
+# The CAN codec (MIT servo protocol, IMU, telemetry, lockstep frames), same rules.
+add_subdirectory(can)

@@ -178,7 +178,7 @@ TEST(ControllerTest, AFallThatNeverEndsLandsAtTheMaximumFallTime) {
 namespace felis::fw {
 namespace {
 
-// An extended state (issue 4): psi, theta, servo-1 angle, roll rate. The controller reads
+// An extended state: psi, theta, servo-1 angle, roll rate. The controller reads
 // every dimension the table declares; the action depends on the joint and rate bins.
 TEST(ControllerTest, ExtendedStateReadsJointAndRateFeatures) {
   QTableSpec spec;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Test-only reader for the plant's trace CSV (`felis drop --trace`, columns in common.md)
+// Test-only reader for the plant's trace CSV (`felis drop --trace`, columns in sim_host/include/felis/sim/trace.hpp)
 // and its conversion into controller inputs.
 #ifndef FELIS_TESTS_FIRMWARE_TRACE_HPP_
 #define FELIS_TESTS_FIRMWARE_TRACE_HPP_

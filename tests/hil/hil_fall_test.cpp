@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// HIL fall on a real kernel's vcan (issue 6, lockstep): `felis plant --can --lockstep` (the
+// HIL fall on a real kernel's vcan (lockstep): `felis plant --can --lockstep` (the
 // Bullet plant as the two MIT servos and the IMU) and `felis-fw --can --lockstep` (the firmware
 // core on hal/socketcan, no Bullet) as two processes fly a drop from 180 deg with the paper
 // policy. The plant's landing JSON must equal, byte for byte, what the in-process closed loop

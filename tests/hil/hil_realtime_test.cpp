@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// HIL in real time and under faults on a real kernel's vcan (issue 6): `felis plant --can`
+// HIL in real time and under faults on a real kernel's vcan: `felis plant --can`
 // (wall-clock paced Bullet plant as both MIT servos and the IMU) against `felis-fw --can`
 // (free-running 1 kHz firmware loop), two processes, no lockstep.
 //   1. real time: the fall lands on its feet; frames sent/lost and the round trip are printed;
@@ -44,7 +44,7 @@ constexpr const char* kCasePsi0 = "180";
 constexpr const char* kCaseTheta0 = "0";
 constexpr int kImuTimeoutMs = 100;  // felis-fw watchdogs in the VM (README: TCG stalls)
 constexpr int kServoTimeoutMs = 150;
-constexpr double kFaultSlackMs = 50;  // issue 6: fault within 50 ms of the watchdog time
+constexpr double kFaultSlackMs = 50;  // fault within 50 ms of the watchdog time
 std::string g_aux = "/aux";
 int g_scale = 4;
 

@@ -188,7 +188,7 @@ TEST(CrossEngine, BendAndSweepRollsTheBodyAndMujocoAgrees) {
   // Bullet: a large roll about the long axis with (nearly) zero angular momentum.
   const double psi_end = PostureFromOrientation(last.front_to_world.toRotationMatrix()).psi_deg;
   const double roll_deg = std::remainder(psi_end - 180.0, 360.0);
-  EXPECT_GT(std::fabs(roll_deg), 45.0);  // DESIGN.md 6: ~100 deg per 0.4 s sweep; two sweeps
+  EXPECT_GT(std::fabs(roll_deg), 45.0);  // docs/design.md, "What the physics allows": ~100 deg per 0.4 s sweep; two sweeps
   double bullet_drift = 0, bullet_peak_front = 0;
   for (const PlantState& s : f.states) {
     bullet_drift = std::max(bullet_drift, (s.angmom_kg_m2_s - first.angmom_kg_m2_s).norm());

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The physical bound: the planner finds an open-loop sequence that rights the robot from
-// upside down (DESIGN.md sec. 6: righting from 180 deg is possible at 1 m, g/4), and cannot
+// upside down (docs/design.md, "What the physics allows": righting from 180 deg is possible at 1 m, g/4), and cannot
 // right a robot whose unactuated drop is already a landing on its feet any worse.
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# HIL benchmark (issue 6): boots the vcan VM of tests/hil/run_vcan.sh once with the lockstep
+# HIL benchmark: boots the vcan VM of tests/hil/run_vcan.sh once with the lockstep
 # fall, the bus round-trip/throughput test and the real-time runs, and prints side by side:
 #   - the same fall (paper policy, 180 deg, seed 1) flown in-process (`felis drop`, natively on
 #     this host and inside the VM) and over vcan in lockstep (`felis plant --lockstep` +

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Posture angles of the pinned convention (common.md, DESIGN.md section 2): the front body's
+// Posture angles of the pinned convention (docs/design.md, "Posture angles"): the front body's
 // attitude is R = Rz(yaw) Ry(-theta) Rx(psi); theta = asin(R20) is the pitch of the long
 // axis above horizontal (head up positive), psi = atan2(R21, R22) the roll about it.
 // (psi, theta) = (180, 0) deg is upside down, (90, 0) on the left side, (0, 0) on its feet.

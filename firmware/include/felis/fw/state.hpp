@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The policy's state: N quantized dimensions, each reading one feature of the robot. The
 // paper's state (Sec. II-C) is psi x theta, 32 x 32 bins over [-180, 180) deg; extended
-// states (issue 4: joint angles, body rates) add dimensions with the same code. A Q-table
+// states (joint angles, body rates, the decision count) add dimensions with the same code. A Q-table
 // carries its StateSpace in its header, so the table says what it was trained on.
 #ifndef FELIS_FW_STATE_HPP_
 #define FELIS_FW_STATE_HPP_

@@ -21,8 +21,9 @@ namespace felis::sim {
 
 // The landing reward (both + 0.5 if on its feet, -1 if it never landed):
 //   kLanding (the paper's critic): 1 - (|psi| + |theta| + tilt) / 270 deg;
-//   kExcessTilt: 1 - (tilt - |theta0|) / 45 deg. The pitch this body cannot correct (DESIGN.md
-//     sec. 6: the best landing tilt is about |theta0|) is taken out as a per-episode baseline.
+//   kExcessTilt: 1 - (tilt - |theta0|) / 45 deg. The pitch this body cannot correct (the best
+//     landing tilt is about |theta0|: docs/design.md, "What the physics allows") is taken out
+//     as a per-episode baseline.
 //     theta0 is fixed before the first decision, so under Monte Carlo returns (lambda 1) it
 //     shifts every action's value in a state alike and only removes variance; with bootstrapped
 //     targets it is close to that, not exact. The slope is 6x kLanding's per degree of tilt.

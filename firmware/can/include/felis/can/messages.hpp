@@ -28,7 +28,7 @@ Frame EncodeImuAccel(const ImuVector& v);
 Status DecodeImuGyro(const Frame& f, ImuVector* out);
 Status DecodeImuAccel(const Frame& f, ImuVector* out);
 
-// Firmware phase as sent in telemetry (matches the control loop's phases, DESIGN.md 4).
+// Firmware phase as sent in telemetry (matches the control loop's phases, docs/design.md, "The control loop").
 enum class Phase : uint8_t { kHeld = 0, kFalling = 1, kLanded = 2, kFault = 3 };
 inline constexpr uint8_t kPhaseCount = 4;
 
