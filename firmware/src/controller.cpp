@@ -101,7 +101,7 @@ void Controller::UpdatePhase(const AccelInfo& a) {
   }
 }
 
-void Controller::Policy() {
+void Controller::Decide() {
   // = StateIndex(table_.space, Features(PostureFromQuat(attitude))), with the CORDIC stopped
   // early when the bins allow (posture.hpp).
   state_index_ = StateIndexFromQuat(table_.space, est_.attitude(), Features(Posture{}));
@@ -119,29 +119,32 @@ void Controller::SafeOutputs(ServoCommand cmd[kNumServos]) const {
   }
 }
 
-TickOutputs Controller::Step(const TickInputs& in) {
-  if (!have_time_) {  // the staleness clocks start at the first tick (grace period)
-    have_time_ = true;
-    last_imu_us_ = in.now_us;
-    for (uint32_t& t : last_servo_us_) t = in.now_us;
+// Step()'s jobs. `inline`: each has one call site, in Step(); out of line they cost about 20
+// instructions per tick on the Cortex-M4 (tests/bench/target/target_bench.py).
+inline void Controller::StartClocksOnce(uint32_t now_us) {
+  if (have_time_) return;
+  have_time_ = true;  // the staleness clocks start at the first tick (grace period)
+  last_imu_us_ = now_us;
+  for (uint32_t& t : last_servo_us_) t = now_us;
+}
+
+inline void Controller::ProcessImu(const ImuSample& imu) {
+  uint32_t periods = 1;
+  if (have_imu_) {
+    const uint32_t dt_us = imu.timestamp_us - last_imu_us_;
+    periods = (dt_us + cfg_.imu_period_us / 2) / cfg_.imu_period_us;
   }
-  flags_ &= flags::kFaultMask;  // warnings are per tick, faults latch
-  if (in.imu_fresh && phase_ != Phase::kFault) {
-    uint32_t periods = 1;
-    if (have_imu_) {
-      const uint32_t dt_us = in.imu.timestamp_us - last_imu_us_;
-      periods = (dt_us + cfg_.imu_period_us / 2) / cfg_.imu_period_us;
-    }
-    have_imu_ = true;
-    last_imu_us_ = in.imu.timestamp_us;
-    const AccelInfo a = Summarize(in.imu);
-    est_.Update(in.imu, a, periods, phase_ == Phase::kHeld || phase_ == Phase::kLanded);
-    if (est_.gyro_saturated()) flags_ |= flags::kGyroSaturated;
-    if (a.saturated) flags_ |= flags::kAccelSaturated;
-    if (!est_.accel_used()) flags_ |= flags::kAccelGated;
-    UpdatePhase(a);
-  }
-  if (est_.bias_calibrated()) flags_ |= flags::kBiasCalibrated;
+  have_imu_ = true;
+  last_imu_us_ = imu.timestamp_us;
+  const AccelInfo a = Summarize(imu);
+  est_.Update(imu, a, periods, phase_ == Phase::kHeld || phase_ == Phase::kLanded);
+  if (est_.gyro_saturated()) flags_ |= flags::kGyroSaturated;
+  if (a.saturated) flags_ |= flags::kAccelSaturated;
+  if (!est_.accel_used()) flags_ |= flags::kAccelGated;
+  UpdatePhase(a);
+}
+
+inline void Controller::CheckStaleness(const TickInputs& in) {
   for (int i = 0; i < kNumServos; ++i) {
     if (in.servo_fresh[i]) {
       fb_[i] = in.servo[i];
@@ -155,44 +158,56 @@ TickOutputs Controller::Step(const TickInputs& in) {
     flags_ |= flags::kImuStale;
   }
   if ((flags_ & flags::kFaultMask) != 0) phase_ = Phase::kFault;
+}
 
+inline bool Controller::UpdateServos() {
+  const uint32_t servo_clock = phase_ == Phase::kHeld ? tick_ : phase_tick_;
+  if (servo_clock % cfg_.servo_period_ticks != 0) return false;
+  for (int i = 0; i < kNumServos; ++i) {
+    cmd_[i].target = target_[i];
+    cmd_[i].velocity_rad_s = PdCommand(cfg_.pd, target_[i], fb_[i].angle, fb_[i].velocity_rad_s);
+    cmd_[i].enabled = true;
+  }
+  return true;
+}
+
+inline TickOutputs Controller::Outputs(uint32_t now_us, bool servo_update, const ServoCommand* cmd) const {
+  // Every member given: no zero-fill of the whole struct (a memset call) before the stores.
+  const Quat& q = est_.attitude();
+  static_assert(kNumServos == 2, "the initializer below lists two commands");
+  return {servo_update,
+          {cmd[0], cmd[1]},
+          {tick_,
+           now_us,
+           phase_,
+           static_cast<uint8_t>(action_),
+           flags_,
+           state_index_,
+           posture_.psi,
+           posture_.theta,
+           {q.w, q.x, q.y, q.z}}};
+}
+
+TickOutputs Controller::Step(const TickInputs& in) {
+  StartClocksOnce(in.now_us);
+  flags_ &= flags::kFaultMask;  // warnings are per tick, faults latch
+  if (in.imu_fresh && phase_ != Phase::kFault) ProcessImu(in.imu);
+  if (est_.bias_calibrated()) flags_ |= flags::kBiasCalibrated;
+  CheckStaleness(in);
   if (cfg_.posture_every_ticks != 0 && tick_ % cfg_.posture_every_ticks == 0) {
     posture_ = PostureFromQuat(est_.attitude());  // telemetry only
   }
-  bool servo_update = false;
   ServoCommand safe[kNumServos];
   const ServoCommand* cmd = cmd_;
+  bool servo_update = true;
   if (phase_ == Phase::kFault) {
     SafeOutputs(safe);
     cmd = safe;
-    servo_update = true;
   } else {
-    if (phase_ == Phase::kFalling && phase_tick_ % cfg_.policy_period_ticks == 0) Policy();
-    const uint32_t servo_clock = phase_ == Phase::kHeld ? tick_ : phase_tick_;
-    if (servo_clock % cfg_.servo_period_ticks == 0) {
-      for (int i = 0; i < kNumServos; ++i) {
-        cmd_[i].target = target_[i];
-        cmd_[i].velocity_rad_s =
-            PdCommand(cfg_.pd, target_[i], fb_[i].angle, fb_[i].velocity_rad_s);
-        cmd_[i].enabled = true;
-      }
-      servo_update = true;
-    }
+    if (phase_ == Phase::kFalling && phase_tick_ % cfg_.policy_period_ticks == 0) Decide();
+    servo_update = UpdateServos();
   }
-  // Every member given: no zero-fill of the whole struct (a memset call) before the stores.
-  const Quat& q = est_.attitude();
-  const TickOutputs out = {servo_update,
-                           {cmd[0], cmd[1]},
-                           {tick_,
-                            in.now_us,
-                            phase_,
-                            static_cast<uint8_t>(action_),
-                            flags_,
-                            state_index_,
-                            posture_.psi,
-                            posture_.theta,
-                            {q.w, q.x, q.y, q.z}}};
-  static_assert(kNumServos == 2, "the initializer above lists two commands");
+  const TickOutputs out = Outputs(in.now_us, servo_update, cmd);
   ++tick_;
   if (phase_ != Phase::kFault && phase_tick_ < 0xFFFFFFFFu) ++phase_tick_;
   return out;

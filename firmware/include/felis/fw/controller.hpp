@@ -88,9 +88,15 @@ class Controller {
   FeatureVector Features(const Posture& p) const;
 
  private:
+  // The jobs of one Step(), in order.
+  void StartClocksOnce(uint32_t now_us);
+  void ProcessImu(const ImuSample& imu);
   void UpdatePhase(const AccelInfo& a);
-  void Policy();
+  void CheckStaleness(const TickInputs& in);
+  void Decide();        // the policy decision: posture -> state index -> action -> servo targets
+  bool UpdateServos();  // the PD law when its period comes; true if the commands changed
   void SafeOutputs(ServoCommand cmd[kNumServos]) const;
+  TickOutputs Outputs(uint32_t now_us, bool servo_update, const ServoCommand* cmd) const;
 
   ControllerConfig cfg_;
   Estimator est_;
