@@ -21,3 +21,9 @@ add_test(NAME felis_demo_browser
                  --felis $<TARGET_FILE:felis> --out ${CMAKE_CURRENT_BINARY_DIR}/report-browser
                  --report-dir ${report_dir} --policies ${policies_dir})
 set_tests_properties(felis_demo_data felis_demo_browser PROPERTIES LABELS "tools;demo" TIMEOUT 120)
+
+# The README and docs/ name only what the repo has; the README's commands answer --help.
+add_test(NAME felis_docs_links
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.py
+                 --root ${CMAKE_SOURCE_DIR} --bin $<TARGET_FILE_DIR:felis>)
+set_tests_properties(felis_docs_links PROPERTIES LABELS "tools;cli" TIMEOUT 60)
