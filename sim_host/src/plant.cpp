@@ -108,9 +108,26 @@ Plant::Plant(const RobotParams& params, const DropSetup& setup)
       imu_model_(params.imu, setup.seed) {
   const double imu_dt_s = 1.0 / params_.imu.rate_hz;
   substeps_per_imu_ = static_cast<int>(std::lround(imu_dt_s / params_.drop.physics_dt_s));
-  Bullet& b = *bullet_;
-  b.world.setGravity(btVector3(0, 0, -params_.drop.gravity_m_s2));
+  bullet_->world.setGravity(btVector3(0, 0, -params_.drop.gravity_m_s2));
+  BuildMultiBody();
+  PlaceAtDropHeight();
+  AddColliders();
+  AddMotorsAndLimits();
+  btAlignedObjectArray<btQuaternion> scratch_q;
+  btAlignedObjectArray<btVector3> scratch_m;
+  bullet_->body->forwardKinematics(scratch_q, scratch_m);
+  bullet_->body->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
 
+  // The first sample: held still.
+  specific_force_m_s2_ =
+      state().front_to_world.inverse() * Eigen::Vector3d(0, 0, params_.drop.gravity_m_s2);
+  imu_raw_ = imu_model_.Sample(Eigen::Vector3d::Zero(), specific_force_m_s2_);
+}
+
+// The three links and two revolute joints, about each link's principal axes; no damping (free
+// flight keeps its angular momentum), gyroscopic terms on.
+void Plant::BuildMultiBody() {
+  Bullet& b = *bullet_;
   const auto& links = model_.links;
   auto principal = [&](Link l) { return links[static_cast<int>(l)].principal_to_geom; };
   const LinkInertia& front = links[0];
@@ -133,8 +150,12 @@ Plant::Plant(const RobotParams& params, const DropSetup& setup)
   b.body->setAngularDamping(0);
   b.body->setHasSelfCollision(false);
   b.body->setUseGyroTerm(true);
+}
 
-  // Place it: orientation from (psi0, theta0), lowest box corner at drop.height_m.
+// Orientation from (psi0, theta0), lowest box corner at drop.height_m.
+void Plant::PlaceAtDropHeight() {
+  Bullet& b = *bullet_;
+  const LinkInertia& front = model_.links[0];
   const Eigen::Matrix3d r0 =
       OrientationFromPosture(setup_.psi0_deg, setup_.theta0_deg).toRotationMatrix();
   std::array<Eigen::Vector3d, kLinkCount> origin_in_front;  // geometric origins, zero pose
@@ -155,8 +176,13 @@ Plant::Plant(const RobotParams& params, const DropSetup& setup)
   base.setBasis(BtMat(r0 * front.principal_to_geom));
   b.body->setBaseWorldTransform(base);
   b.world.addMultiBody(b.body.get());
+}
 
-  // Colliders: one compound per link, children placed relative to the principal frame.
+// Colliders: one compound per link, children placed relative to the principal frame; the
+// links collide with the ground only.
+void Plant::AddColliders() {
+  Bullet& b = *bullet_;
+  const auto& links = model_.links;
   b.colliders.resize(kLinkCount);
   for (int l = 0; l < kLinkCount; ++l) {
     auto compound = std::make_unique<btCompoundShape>(false);
@@ -189,7 +215,12 @@ Plant::Plant(const RobotParams& params, const DropSetup& setup)
   b.ground.setFriction(params_.contact.friction);
   b.ground.setRestitution(params_.contact.restitution);
   b.world.addCollisionObject(&b.ground, /*group=*/1, /*mask=*/2);
+}
 
+// Each joint: a velocity motor whose impulse per step is the servo's stall torque, and the
+// joint limits.
+void Plant::AddMotorsAndLimits() {
+  Bullet& b = *bullet_;
   const double limit_rad = params_.waist.joint_limit_deg * M_PI / 180.0;
   const double max_impulse = params_.servo.torque_limit_n_m * params_.drop.physics_dt_s;
   for (int j = 0; j < 2; ++j) {
@@ -202,15 +233,6 @@ Plant::Plant(const RobotParams& params, const DropSetup& setup)
     b.world.addMultiBodyConstraint(lim.get());
     b.constraints.push_back(std::move(lim));
   }
-  btAlignedObjectArray<btQuaternion> scratch_q;
-  btAlignedObjectArray<btVector3> scratch_m;
-  b.body->forwardKinematics(scratch_q, scratch_m);
-  b.body->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
-
-  // The first sample: held still.
-  specific_force_m_s2_ =
-      state().front_to_world.inverse() * Eigen::Vector3d(0, 0, params_.drop.gravity_m_s2);
-  imu_raw_ = imu_model_.Sample(Eigen::Vector3d::Zero(), specific_force_m_s2_);
 }
 
 Plant::~Plant() = default;

@@ -93,6 +93,11 @@ class Plant {
 
  private:
   struct Bullet;
+  // Construction, in order (plant.cpp).
+  void BuildMultiBody();
+  void PlaceAtDropHeight();
+  void AddColliders();
+  void AddMotorsAndLimits();
   void PhysicsStep();
   void DetectContact();
   Eigen::Vector3d ImuPointVelocityWorld() const;
