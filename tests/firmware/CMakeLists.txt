@@ -15,9 +15,10 @@ target_link_libraries(felis_fw_test_support PUBLIC felis_firmware PRIVATE felis_
 add_executable(felis_fw_tests
   fixed_test.cpp fixed_math_test.cpp state_test.cpp qtable_test.cpp pd_test.cpp
   estimator_test.cpp controller_test.cpp golden_test.cpp runner_test.cpp constants_test.cpp
-  exactness_test.cpp)
+  exactness_test.cpp deployable_policy_test.cpp)
 target_include_directories(felis_fw_tests PRIVATE ${FELIS_FIXMATH_INCLUDE})
-target_compile_definitions(felis_fw_tests PRIVATE FELIS_ROBOT_JSON="${FELIS_CONFIG_DIR}/robot.json")
+target_compile_definitions(felis_fw_tests PRIVATE FELIS_ROBOT_JSON="${FELIS_CONFIG_DIR}/robot.json"
+                           FELIS_POLICIES_DIR="${FELIS_CONFIG_DIR}/policies")
 target_link_libraries(felis_fw_tests PRIVATE felis_fw_test_support felis_hal ${FELIS_FIXMATH_LIB}
                                              GTest::gtest_main felis_warnings)
 gtest_discover_tests(felis_fw_tests TEST_PREFIX "fw." PROPERTIES LABELS firmware)
@@ -41,5 +42,17 @@ add_custom_target(felis_golden_files
           ${FELIS_TEST_DATA_DIR}/golden_fall_180.bin
   COMMAND felis_golden_gen ${FELIS_TEST_DATA_DIR}/fall_90.csv
           ${FELIS_TEST_DATA_DIR}/golden_fall_90.bin
-  DEPENDS felis_golden_gen
-  COMMENT "Regenerating tests/data/golden_fall_*.bin")
+  COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis> -DGEN=$<TARGET_FILE:felis_golden_gen>
+          -DTABLE=${CMAKE_SOURCE_DIR}/config/policies/extended.fpol -DDATA=${FELIS_TEST_DATA_DIR}
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/golden_extended -DWRITE=1
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/golden_extended.cmake
+  DEPENDS felis_golden_gen felis
+  COMMENT "Regenerating tests/data/golden_*.bin")
+# The extended-policy golden falls are what the plant and the controller give today.
+add_test(NAME fw_golden_extended_reproduces
+         COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
+                 -DGEN=$<TARGET_FILE:felis_golden_gen>
+                 -DTABLE=${CMAKE_SOURCE_DIR}/config/policies/extended.fpol
+                 -DDATA=${FELIS_TEST_DATA_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/golden_extended
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/golden_extended.cmake)
+set_tests_properties(fw_golden_extended_reproduces PROPERTIES LABELS "firmware;sim" TIMEOUT 300)

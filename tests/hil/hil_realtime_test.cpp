@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// HIL in real time and under faults on a real kernel's vcan (issue 6): `felis plant --can`
+// HIL in real time and under faults on a real kernel's vcan: `felis plant --can`
 // (wall-clock paced Bullet plant as both MIT servos and the IMU) against `felis-fw --can`
 // (free-running 1 kHz firmware loop), two processes, no lockstep.
 //   1. real time: the fall lands on its feet; frames sent/lost and the round trip are printed;
@@ -44,7 +44,7 @@ constexpr const char* kCasePsi0 = "180";
 constexpr const char* kCaseTheta0 = "0";
 constexpr int kImuTimeoutMs = 100;  // felis-fw watchdogs in the VM (README: TCG stalls)
 constexpr int kServoTimeoutMs = 150;
-constexpr double kFaultSlackMs = 50;  // issue 6: fault within 50 ms of the watchdog time
+constexpr double kFaultSlackMs = 50;  // fault within 50 ms of the watchdog time
 std::string g_aux = "/aux";
 int g_scale = 4;
 
@@ -240,7 +240,7 @@ void TestSilence(const char* name, bool imu, int servo) {
       imu ? can::kFaultImuStale : (servo == 1 ? can::kFaultServo1Stale : can::kFaultServo2Stale);
   // From the plant's log: the device's last frame, the first telemetry status with the fault,
   // then the commands on the bus.
-  const sc::BoardConfig cfg;
+  const felis::hal::canbus::CanBoardConfig cfg;
   int64_t last_device_us = -1, fault_us = -1;
   int safe[2] = {0, 0}, unsafe_after = 0;
   for (const LogFrame& f : ReadCandump(r.plant_log)) {

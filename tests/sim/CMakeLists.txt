@@ -8,7 +8,8 @@ add_executable(test_sim
   test_closed_loop.cpp
   test_planner.cpp
   test_symmetry.cpp
-  test_rollout.cpp)
+  test_rollout.cpp
+  test_bus_model.cpp)
 target_link_libraries(test_sim PRIVATE felis_sim GTest::gtest_main felis_warnings)
 target_compile_definitions(test_sim PRIVATE FELIS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "sim")
@@ -21,6 +22,21 @@ add_test(NAME felis_input_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:fel
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/input -DROBOT=${CMAKE_SOURCE_DIR}/config/robot.json
          -P ${CMAKE_CURRENT_SOURCE_DIR}/input_cli.cmake)
 set_tests_properties(felis_input_cli PROPERTIES LABELS "sim;cli" TIMEOUT 300)
+
+# felis export: the deployable form (one action per state); errors, no partial files.
+add_test(NAME felis_export_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/export -DPOLICIES=${CMAKE_SOURCE_DIR}/config/policies
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/export_cli.cmake)
+# The committed config/policies/*.fpol are what `felis export` writes from the *.qtab today.
+add_test(NAME felis_export_matches_committed COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
+         -DWORK=${CMAKE_CURRENT_BINARY_DIR}/export_committed -DCOMMITTED=ON
+         -DPOLICIES=${CMAKE_SOURCE_DIR}/config/policies -P ${CMAKE_CURRENT_SOURCE_DIR}/export_cli.cmake)
+# The deployable files fly as their Q-value tables: felis eval and drop JSON byte for byte.
+add_test(NAME felis_deployable_policy_eval_drop_same COMMAND ${CMAKE_COMMAND}
+         -DFELIS=$<TARGET_FILE:felis> -DPOLICIES=${CMAKE_SOURCE_DIR}/config/policies
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/deployable_flight.cmake)
+set_tests_properties(felis_export_cli felis_export_matches_committed
+                     felis_deployable_policy_eval_drop_same PROPERTIES LABELS "sim;cli" TIMEOUT 300)
 
 # ---- MuJoCo cross-engine tests (owner: mj; tests/sim/mujoco builds test_cross_engine.cpp) ----
 # felis_mujoco is absent only with FELIS_REQUIRE_ALL=OFF, whose configure warned.

@@ -12,6 +12,12 @@ add_test(NAME felis_configure_requires_all
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/configure_require.cmake)
 set_tests_properties(felis_configure_requires_all PROPERTIES LABELS "tools" TIMEOUT 180)
 
+# The README and docs/ name only what the repo has; the README's commands answer --help.
+add_test(NAME felis_docs_links
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.py
+                 --root ${CMAKE_SOURCE_DIR} --bin $<TARGET_FILE_DIR:felis>)
+set_tests_properties(felis_docs_links PROPERTIES LABELS "tools;cli" TIMEOUT 60)
+
 # The demo report (felis demo): its data equal the run's, and the page works in headless
 # Chromium. Needs node, Debian's chromium and `npm ci` in tools/report (tools/setup-debian.sh).
 find_program(FELIS_NODE node)
