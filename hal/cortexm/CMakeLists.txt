@@ -16,7 +16,8 @@ add_library(felis_cortexm OBJECT
   src/${FELIS_BOARD_FRAME_PORT})
 target_include_directories(felis_cortexm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(felis_cortexm PRIVATE FELIS_BOARD_NAME="${FELIS_BOARD}"
-                           FELIS_BOARD_HAS_FPU=${FELIS_BOARD_HAS_FPU})
+                           FELIS_BOARD_HAS_FPU=${FELIS_BOARD_HAS_FPU}
+                           FELIS_QEMU_MACHINE="${FELIS_QEMU_MACHINE}")
 # felis_hal_canbus: the frame port seam and the portable CAN board above it.
 target_link_libraries(felis_cortexm PUBLIC felis_hal felis_hal_canbus felis_can_codec
                       PRIVATE felis_warnings)

@@ -11,21 +11,29 @@ add_executable(can_board_test can_board_test.cpp)
 target_link_libraries(can_board_test PRIVATE felis_hal_canbus felis_warnings GTest::gtest_main)
 gtest_discover_tests(can_board_test PROPERTIES LABELS can)
 
+# The slcan line codec (hal/canbus) of the processor-in-the-loop link.
+add_executable(can_slcan_test slcan_test.cpp)
+target_link_libraries(can_slcan_test PRIVATE felis_hal_canbus felis_warnings GTest::gtest_main)
+gtest_discover_tests(can_slcan_test PROPERTIES LABELS can)
+
 # --- libFuzzer target: built directly with clang-14 (the host build may be GCC) -------------
 set(FELIS_CAN_FUZZ_SECONDS 20 CACHE STRING "Seconds the can_codec_fuzz ctest runs the fuzzer")
 find_program(FELIS_CLANGXX_14 clang++-14)
 if(FELIS_CLANGXX_14)
   set(codec_dir ${PROJECT_SOURCE_DIR}/firmware/can)
+  set(slcan_dir ${PROJECT_SOURCE_DIR}/hal/canbus)
   set(fuzz_sources
     ${CMAKE_CURRENT_SOURCE_DIR}/codec_fuzz.cpp ${codec_dir}/src/decoder.cpp
-    ${codec_dir}/src/messages.cpp ${codec_dir}/src/mit.cpp ${codec_dir}/src/scaling.cpp)
+    ${codec_dir}/src/messages.cpp ${codec_dir}/src/mit.cpp ${codec_dir}/src/scaling.cpp
+    ${slcan_dir}/src/slcan.cpp)
   set(fuzz_bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/can_codec_fuzz)
-  file(GLOB_RECURSE codec_headers ${codec_dir}/include/*.hpp)
+  file(GLOB_RECURSE codec_headers ${codec_dir}/include/*.hpp
+       ${slcan_dir}/include/felis/hal/canbus/slcan.hpp)
   add_custom_command(
     OUTPUT ${fuzz_bin}
     COMMAND ${FELIS_CLANGXX_14} -std=c++17 -O1 -g -Wall -Wextra -Werror
             -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
-            -I${codec_dir}/include ${fuzz_sources} -o ${fuzz_bin}
+            -I${codec_dir}/include -I${slcan_dir}/include ${fuzz_sources} -o ${fuzz_bin}
     DEPENDS ${fuzz_sources} ${codec_headers}
     COMMENT "clang-14 libFuzzer + ASan + UBSan: can_codec_fuzz"
     VERBATIM)

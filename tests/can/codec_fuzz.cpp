@@ -4,18 +4,24 @@
 // (any byte, so DLC > 8 is exercised), then up to 8 data bytes. Beyond "no crash, no UB" it
 // checks two properties: a decoded frame re-encodes to the very same bytes (every felis field
 // is lossless at the raw level), and the counters add up to the number of frames seen.
+// The same input is also an slcan byte stream (hal/canbus/slcan.hpp, the processor-in-the-loop
+// link): every frame a line yields is a valid classic frame whose own line decodes back to it,
+// each line end is counted exactly once, and the input's frame, where a line can carry it,
+// survives the round trip through its line.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 
 #include "felis/can/decoder.hpp"
+#include "felis/hal/canbus/slcan.hpp"
 
 namespace {
 
 using felis::can::Frame;
 using felis::can::Kind;
 using felis::can::Message;
+namespace slcan = felis::hal::canbus::slcan;
 
 bool SameBytes(const Frame& a, const Frame& b) {
   return a.id == b.id && a.dlc == b.dlc && std::memcmp(a.data, b.data, a.dlc) == 0;
@@ -55,6 +61,46 @@ Frame Reencode(const felis::can::Decoder& dec, const Message& m) {
   std::abort();  // an ok decode always names a kind
 }
 
+// Decodes the line of `f` with a fresh decoder; aborts unless it yields f again.
+void CheckLineRoundTrip(const Frame& f) {
+  char line[slcan::kMaxLineBytes];
+  const size_t n = slcan::EncodeLine(f, line, sizeof line);
+  if (n == 0) {
+    std::abort();
+  }
+  slcan::LineDecoder again;
+  Frame g;
+  bool got = false;
+  for (size_t i = 0; i < n; ++i) {
+    got = again.Push(static_cast<uint8_t>(line[i]), &g);
+  }
+  if (!got || !SameBytes(f, g)) {
+    std::abort();
+  }
+}
+
+void FuzzSlcanStream(const uint8_t* data, size_t size, felis::can::Decoder& dec) {
+  slcan::LineDecoder lines;
+  uint32_t ends = 0;
+  for (size_t i = 0; i < size; ++i) {
+    ends += data[i] == '\r' || data[i] == '\n' || data[i] == 0x07 ? 1 : 0;
+    Frame f;
+    if (!lines.Push(data[i], &f)) {
+      continue;
+    }
+    if (f.id > felis::can::kMaxStandardId || f.dlc > felis::can::kMaxDlc) {
+      std::abort();
+    }
+    CheckLineRoundTrip(f);
+    Message m;
+    dec.Decode(f, &m);  // what a frame port hands the board
+  }
+  const slcan::LineCounters& c = lines.counters();
+  if (c.frames + c.malformed + c.overlong + c.ignored != ends) {
+    std::abort();
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -81,5 +127,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (k.ok + k.Errors() != 1) {
     std::abort();
   }
+  if (f.id <= felis::can::kMaxStandardId && f.dlc <= felis::can::kMaxDlc) {
+    CheckLineRoundTrip(f);
+  }
+  felis::can::Decoder stream_dec(motors, 2);
+  FuzzSlcanStream(data, size, stream_dec);
   return 0;
 }

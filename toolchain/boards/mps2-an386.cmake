@@ -5,4 +5,6 @@ set(FELIS_CPU_FLAGS "-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16"
 set(FELIS_BOARD_HAS_FPU 1)
 set(FELIS_QEMU_MACHINE mps2-an386)
 set(FELIS_BOARD_SOURCE board_mps2.cpp)
-set(FELIS_BOARD_FRAME_PORT frame_port_none.cpp)
+# No CAN controller under QEMU: the frames go as slcan lines over UART1 (qemu's second -serial)
+# to the simulator, which owns the clock (felis pil).
+set(FELIS_BOARD_FRAME_PORT frame_port_slcan_uart.cpp)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Vector table (ARMv7-M: 16 system entries, then device IRQs; the MPS2 AN385/AN386 FPGA
 // images have 32 IRQs). Unused interrupts go to Default_Handler, which reports and exits.
+// A driver that takes an interrupt defines its handler; the weak alias stands in otherwise.
 #include <cstdint>
 
 extern "C" {
@@ -11,6 +12,8 @@ void SysTick_Handler();
 void Default_Handler() {
   Fault_Handler();
 }
+// IRQ 2: UART1 receive (the slcan frame port, frame_port_slcan_uart.cpp).
+void UARTRX1_Handler() __attribute__((weak, alias("Default_Handler")));
 }
 
 namespace {
@@ -33,7 +36,7 @@ extern "C" __attribute__((section(".isr_vector"), used)) const Vector g_vectors[
     nullptr,
     Default_Handler,  // PendSV
     SysTick_Handler,
-    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, UARTRX1_Handler, Default_Handler, Default_Handler,
     Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
     Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
     Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
