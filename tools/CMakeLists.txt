@@ -14,9 +14,13 @@ add_executable(felis
   felis/initial_conditions.cpp
   felis/cmd_plan.cpp
   felis/cmd_plant.cpp
+  felis/cmd_pil.cpp
+  felis/drop_options.cpp
   felis/plant_bus.cpp
   felis/plant_lockstep.cpp
+  felis/plant_options.cpp
   felis/plant_realtime.cpp
+  felis/plant_slcan.cpp
   felis/checkpoint.cpp
   felis/run_control.cpp
   felis/progress.cpp

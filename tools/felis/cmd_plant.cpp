@@ -9,40 +9,19 @@
 #include <string>
 
 #include "commands.hpp"
-#include "landing_json.hpp"
+#include "drop_options.hpp"
+#include "plant_options.hpp"
 #include "plant_run.hpp"
 
 namespace felis::tools {
-namespace {
-
-void CheckFaultOptions(const PlantOptions& o, bool silence_at_given) {
-  const FaultOptions& f = o.faults;
-  const bool silencing = f.silence_imu || f.silence_servo != 0;
-  if (silencing && !silence_at_given)
-    throw CLI::ValidationError("--silence-servo/--silence-imu need --silence-at-s T");
-  if (silence_at_given && !silencing)
-    throw CLI::ValidationError("--silence-at-s needs --silence-servo N or --silence-imu");
-  if (o.lockstep && f.latency_ms > 0)
-    throw CLI::ValidationError(
-        "--latency-ms has no effect in --lockstep (the controller waits for each SYNC): "
-        "use it in real time");
-  if (o.lockstep && o.time_scale != 1)
-    throw CLI::ValidationError("--time-scale applies to real time only");
-}
-
-}  // namespace
 
 Runner AddPlantCommand(CLI::App& app, const CommonOptions& common) {
   auto o = std::make_shared<PlantOptions>();
-  app.add_option("--can", o->iface, "CAN interface (e.g. vcan0)")->required();
-  app.add_option("--psi0", o->psi0_deg, "initial roll about the long axis, deg")
-      ->capture_default_str()
-      ->check(CLI::Range(-180.0, 180.0));
-  app.add_option("--theta0", o->theta0_deg, "initial pitch of the long axis, deg")
-      ->capture_default_str()
-      ->check(CLI::Range(-90.0, 90.0));
-  app.add_option("--seed", o->seed, "seed of the IMU bias and noise and of --drop-fraction")
-      ->capture_default_str();
+  auto drop = std::make_shared<DropOptions>();
+  auto iface = std::make_shared<std::string>();
+  app.add_option("--can", *iface, "CAN interface (e.g. vcan0)")->required();
+  AddDropOptions(app, drop.get(), /*json_flag=*/false);  // the landing is always JSON here
+  drop->json = true;
   app.add_flag("--lockstep", o->lockstep,
                "advance one 1 ms step only when the controller answered (DONE); default: real "
                "time (the wall clock paces the plant, servos reply to each command at once)");
@@ -60,40 +39,20 @@ Runner AddPlantCommand(CLI::App& app, const CommonOptions& common) {
       "--no-warm-up", [o]() { o->warm_up = false; },
       "real time: skip the throwaway drop flown before the clock starts (it lets a "
       "code-translating host such as QEMU TCG translate the physics first)");
-  app.add_option("--max-time-s", o->max_time_s,
-                 "end the run (CONTROL end) at this plant time, s; 0 = at the end of the drop")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 60.0));
-  app.add_option("--drop-fraction", o->faults.drop_fraction,
-                 "drop this fraction of the plant's IMU and reply frames (deterministic from "
-                 "--seed and the frame)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 0.99));
   app.add_option("--latency-ms", o->faults.latency_ms,
                  "real time: delay the plant's IMU and reply frames by this much, ms plant time")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1000.0));
-  app.add_option("--silence-servo", o->faults.silence_servo,
-                 "servo 1 or 2 stops replying from --silence-at-s")
-      ->check(CLI::Range(1, 2));
-  app.add_flag("--silence-imu", o->faults.silence_imu, "the IMU stops sending from --silence-at-s");
-  CLI::Option* at = app.add_option("--silence-at-s", o->faults.silence_at_s,
-                                   "plant time (s) from which the silenced device is quiet")
-                        ->check(CLI::Range(0.0, 60.0));
-  app.add_option("--log", o->log_path, "candump -L log of every frame");
-  app.add_option("--hello-timeout", o->hello_timeout_s, "s to wait for the controller")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 3600));
-  return [&common, o, at]() {
-    CheckFaultOptions(*o, at->count() > 0);
-    o->faults.seed = o->seed;
-    const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
-    const PlantRun r = o->lockstep ? RunLockstep(params, *o) : RunRealTime(params, *o);
-    nlohmann::json j = LandingJson(r.landing);  // the same object `felis drop --json` prints
-    j["psi0_deg"] = o->psi0_deg;
-    j["theta0_deg"] = o->theta0_deg;
-    j["seed"] = o->seed;
-    std::printf("%s\n", j.dump().c_str());
+  CLI::Option* at = AddPlantOptions(app, o.get());
+  return [&common, o, drop, iface, at]() {
+    CheckPlantOptions(*o, at);
+    o->drop = DropSetupOf(*drop);
+    o->faults.seed = drop->seed;
+    const sim::RobotParams params = DropParams(common, *drop);
+    const std::unique_ptr<PlantLink> link = OpenSocketCanLink(*iface);
+    const PlantRun r =
+        o->lockstep ? RunLockstep(params, *o, *link) : RunRealTime(params, *o, *link);
+    PrintLanding(r.landing, *drop, params);  // the same object `felis drop --json` prints
     nlohmann::json bus = r.bus;
     bus["cut_short"] = r.cut_short;
     bus["faults"] = {{"drop_fraction", o->faults.drop_fraction},

@@ -22,5 +22,6 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common);
 Runner AddDemoCommand(CLI::App& app, const CommonOptions& common);
 Runner AddPlanCommand(CLI::App& app, const CommonOptions& common);
 Runner AddPlantCommand(CLI::App& app, const CommonOptions& common);
+Runner AddPilCommand(CLI::App& app, const CommonOptions& common);
 
 }  // namespace felis::tools

@@ -36,6 +36,9 @@ int main(int argc, char** argv) {
   add(demo, felis::tools::AddDemoCommand(*demo, common));
   CLI::App* plant = app.add_subcommand("plant", "the plant as the robot's servos + IMU on CAN");
   add(plant, felis::tools::AddPlantCommand(*plant, common));
+  CLI::App* pil = app.add_subcommand(
+      "pil", "processor in the loop: the Cortex-M image under QEMU flies the plant over CAN");
+  add(pil, felis::tools::AddPilCommand(*pil, common));
   CLI::App* params =
       app.add_subcommand("params", "print the robot parameter schema or check a file");
   add(params, felis::tools::AddParamsCommand(*params, common));

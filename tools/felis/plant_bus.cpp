@@ -10,6 +10,7 @@
 
 #include "felis/can/ids.hpp"
 #include "felis/hal/canbus/can_board.hpp"
+#include "felis/hal/socketcan/can_socket.hpp"
 
 namespace felis::tools {
 namespace {
@@ -31,25 +32,55 @@ double Percentile(std::vector<double> v, double p) {
   return v[std::min(rank == 0 ? 0 : rank - 1, v.size() - 1)];
 }
 
+class SocketCanLink final : public PlantLink {
+ public:
+  explicit SocketCanLink(const std::string& iface) {
+    const hal::canbus::CanBoardConfig cfg;  // servo node ids the controller also uses
+    if (!socket_.Open(iface, {{cfg.motors[0].node_id},
+                              {cfg.motors[1].node_id},
+                              {can::kTelemetryStatusId, 0x7FC},  // 0x100..0x103
+                              {can::kLockstepDoneId},
+                              {can::kLockstepControlId}})) {
+      throw std::runtime_error("plant: " + socket_.error());
+    }
+  }
+
+  bool Send(const can::Frame& f) override { return socket_.Send(f) == sc::SendResult::kOk; }
+
+  bool Receive(can::Frame* f, int64_t* rx_realtime_ns, int64_t timeout_ns) override {
+    if (timeout_ns > 0 && socket_.fd() >= 0) {
+      pollfd p{socket_.fd(), POLLIN, 0};
+      const timespec ts{static_cast<time_t>(timeout_ns / 1000000000),
+                        static_cast<long>(timeout_ns % 1000000000)};
+      if (ppoll(&p, 1, &ts, nullptr) <= 0) return false;
+    }
+    return socket_.Receive(f, rx_realtime_ns, 0) == sc::RecvResult::kFrame;
+  }
+
+  const std::string& name() const override { return socket_.iface(); }
+
+  void Report(nlohmann::json* report) const override {
+    (*report)["socket_rx_overflows"] = socket_.stats().rx_overflows;
+  }
+
+ private:
+  sc::CanSocket socket_;
+};
+
 }  // namespace
 
-PlantBus::PlantBus(const std::string& iface, const std::string& log_path,
-                   const FaultOptions& faults)
-    : faults_(faults) {
-  const hal::canbus::CanBoardConfig cfg;  // servo node ids the controller also uses
-  if (!socket_.Open(iface, {{cfg.motors[0].node_id},
-                            {cfg.motors[1].node_id},
-                            {can::kTelemetryStatusId, 0x7FC},  // 0x100..0x103
-                            {can::kLockstepDoneId},
-                            {can::kLockstepControlId}})) {
-    throw std::runtime_error("plant: " + socket_.error());
-  }
-  if (!log_path.empty() && !log_.Open(log_path, iface))
+std::unique_ptr<PlantLink> OpenSocketCanLink(const std::string& iface) {
+  return std::make_unique<SocketCanLink>(iface);
+}
+
+PlantBus::PlantBus(PlantLink& link, const std::string& log_path, const FaultOptions& faults)
+    : link_(link), faults_(faults) {
+  if (!log_path.empty() && !log_.Open(log_path, link_.name()))
     throw std::runtime_error(log_path + ": cannot write the candump log");
 }
 
 bool PlantBus::Write(const can::Frame& f) {
-  if (socket_.Send(f) != sc::SendResult::kOk) {
+  if (!link_.Send(f)) {
     ++counters_.send_failed;
     return false;
   }
@@ -96,13 +127,7 @@ void PlantBus::Pump(int64_t now_ns) {
 }
 
 bool PlantBus::Receive(can::Frame* f, int64_t* rx_realtime_ns, int64_t timeout_ns) {
-  if (timeout_ns > 0 && socket_.fd() >= 0) {
-    pollfd p{socket_.fd(), POLLIN, 0};
-    const timespec ts{static_cast<time_t>(timeout_ns / 1000000000),
-                      static_cast<long>(timeout_ns % 1000000000)};
-    if (ppoll(&p, 1, &ts, nullptr) <= 0) return false;
-  }
-  if (socket_.Receive(f, rx_realtime_ns, 0) != sc::RecvResult::kFrame) return false;
+  if (!link_.Receive(f, rx_realtime_ns, timeout_ns)) return false;
   if (log_.is_open()) log_.Log(*rx_realtime_ns, *f);
   ++counters_.received;
   return true;
@@ -130,8 +155,8 @@ nlohmann::json PlantBus::Report() const {
                       {"imu_samples_sent", c.imu_samples},
                       {"replies_sent", c.replies},
                       {"commands_received", c.commands},
-                      {"telemetry_received", c.telemetry},
-                      {"socket_rx_overflows", socket_.stats().rx_overflows}};
+                      {"telemetry_received", c.telemetry}};
+  link_.Report(&j);
   if (!rtt_us_.empty()) {
     j["rtt_us"] = {
         {"what",

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The bus of `felis plant --can`: one CAN_RAW socket, every frame logged (candump -L), with the
-// plant's fault injection on its outgoing device frames (IMU, MIT replies): a deterministic
-// drop fraction, an added latency and silencing are applied here, counted, and reported in the
-// plant's JSON (PlantBus::Report). Lockstep frames (SYNC, CONTROL) are never dropped or delayed.
+// The bus of `felis plant` and `felis pil`: one link to the controller (plant_link.hpp: a CAN_RAW
+// socket or an slcan stream), every frame logged (candump -L), with the plant's fault
+// injection on its outgoing device frames (IMU, MIT replies): a deterministic drop fraction,
+// an added latency and silencing are applied here, counted, and reported in the plant's JSON
+// (PlantBus::Report). Lockstep frames (SYNC, CONTROL) are never dropped or delayed.
 #pragma once
 
 #include <cstdint>
@@ -12,8 +13,8 @@
 #include <vector>
 
 #include "felis/can/frame.hpp"
-#include "felis/hal/socketcan/can_socket.hpp"
 #include "felis/hal/socketcan/candump_log.hpp"
+#include "plant_link.hpp"
 
 namespace felis::tools {
 
@@ -28,18 +29,19 @@ struct FaultOptions {
 
 // Counters of one run (plant side).
 struct BusCounters {
-  uint64_t sent = 0;         // frames written to the socket
-  uint64_t received = 0;     // frames read from the socket (controller frames)
+  uint64_t sent = 0;         // frames written to the link
+  uint64_t received = 0;     // frames read from the link (controller frames)
   uint64_t dropped = 0;      // device frames dropped by --drop-fraction
   uint64_t silenced = 0;     // device frames not sent because the device is silenced
-  uint64_t send_failed = 0;  // socket refused (ENOBUFS budget exhausted, interface down)
+  uint64_t send_failed = 0;  // link refused (ENOBUFS budget exhausted, interface down)
   uint64_t imu_samples = 0, replies = 0, commands = 0, telemetry = 0, other = 0;
 };
 
 class PlantBus {
  public:
-  // Throws std::runtime_error when the socket or the log cannot be opened.
-  PlantBus(const std::string& iface, const std::string& log_path, const FaultOptions& faults);
+  // Binds the bus to `link` (which must outlive it). Throws std::runtime_error when the log
+  // cannot be opened.
+  PlantBus(PlantLink& link, const std::string& log_path, const FaultOptions& faults);
 
   // A device frame (IMU, reply): dropped with probability drop_fraction, decided by a hash of
   // (seed, id, stream_index) so that the same frames drop whatever the interleaving; else
@@ -51,8 +53,8 @@ class PlantBus {
   void Pump(int64_t now_ns);
   int64_t next_due_ns() const { return queue_.empty() ? INT64_MAX : queue_.front().due_ns; }
   bool queue_empty() const { return queue_.empty(); }
-  // Waits up to `timeout_ns` for a frame (ns resolution, ppoll); *rx_realtime_ns is the
-  // kernel receive time (CLOCK_REALTIME).
+  // Waits up to `timeout_ns` for a frame; *rx_realtime_ns is its receive time (CLOCK_REALTIME,
+  // PlantLink::Receive).
   bool Receive(can::Frame* f, int64_t* rx_realtime_ns, int64_t timeout_ns);
 
   // Round-trip samples (real time): call with the kernel rx time of every MIT command. The
@@ -69,7 +71,7 @@ class PlantBus {
     int64_t queued_ns, due_ns;
     can::Frame frame;
   };
-  hal::socketcan::CanSocket socket_;
+  PlantLink& link_;
   hal::socketcan::CandumpLogger log_;
   FaultOptions faults_;
   BusCounters counters_;

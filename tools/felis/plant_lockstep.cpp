@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-// `felis plant --can IFACE --lockstep`: per 1 ms step k the plant sends IMU gyro + accel
-// (seq k), both servos' MIT replies and SYNC(k, frames actually sent), applies the MIT commands
-// that arrive before DONE(k), then steps the physics (hal/socketcan/README.md). Replies are
-// built with sim::ReplyFromPlant() and commands read with sim::VelocityFromCommand(), the same path
-// the in-process loop (sim_host/src/closed_loop.cpp) runs through
-// sim::FeedbackViaBus()/sim::CommandViaBus(), so without fault injection the landing equals `felis
-// drop --policy P --json` bit for bit. With --drop-fraction or silencing the run stays
+// The lockstep plant (`felis plant --can IFACE --lockstep`, `felis pil`): per 1 ms step k the plant
+// sends IMU gyro + accel (seq k), both servos' MIT replies and SYNC(k, frames actually sent),
+// applies the MIT commands that arrive before DONE(k), then steps the physics
+// (hal/socketcan/README.md). Replies are built with sim::ReplyFromPlant() and commands read with
+// sim::VelocityFromCommand(), the same path the in-process loop (sim_host/src/closed_loop.cpp) runs
+// through sim::FeedbackViaBus()/sim::CommandViaBus(), so without fault injection the landing equals
+// `felis drop --policy P --json` bit for bit. With --drop-fraction or silencing the run stays
 // deterministic (the drops are a function of the seed and the frame, SYNC counts only what was
 // sent).
 #include <stdexcept>
@@ -45,12 +45,12 @@ void WaitHello(PlantBus& bus, bool lockstep, int timeout_s) {
                            std::to_string(timeout_s) + " s");
 }
 
-PlantRun RunLockstep(const sim::RobotParams& params, const PlantOptions& o) {
+PlantRun RunLockstep(const sim::RobotParams& params, const PlantOptions& o, PlantLink& link) {
   const hal::canbus::CanBoardConfig bus_cfg;  // servo ranges and ids the controller also uses
-  PlantBus bus(o.iface, o.log_path, o.faults);
+  PlantBus bus(link, o.log_path, o.faults);
   can::Decoder dec(bus_cfg.motors, fw::kNumServos);
   WaitHello(bus, true, o.hello_timeout_s);
-  sim::Plant plant(params, sim::DropSetup{o.psi0_deg, o.theta0_deg, o.seed});
+  sim::Plant plant(params, o.drop);
   const double silence_at = o.faults.silence_at_s;
   can::Frame f;
   can::Message m;
@@ -61,6 +61,7 @@ PlantRun RunLockstep(const sim::RobotParams& params, const PlantOptions& o) {
       run.cut_short = true;
       break;
     }
+    if (o.on_step) o.on_step(k);
     const bool silent = silence_at >= 0 && plant.time_s() >= silence_at;
     const uint16_t seq = static_cast<uint16_t>(k);
     const sim::ImuRaw& imu = plant.imu();

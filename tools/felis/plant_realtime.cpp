@@ -31,7 +31,7 @@ namespace sc = hal::socketcan;
 class RealTimePlant {
  public:
   RealTimePlant(const sim::RobotParams& params, const PlantOptions& o, PlantBus* bus)
-      : o_(o), bus_(bus), plant_(params, sim::DropSetup{o.psi0_deg, o.theta0_deg, o.seed}) {}
+      : o_(o), bus_(bus), plant_(params, o.drop) {}
 
   PlantRun Run() {
     const int64_t step_ns = int64_t{1000000} * o_.time_scale;
@@ -152,12 +152,12 @@ class RealTimePlant {
 
 }  // namespace
 
-PlantRun RunRealTime(const sim::RobotParams& params, const PlantOptions& o) {
+PlantRun RunRealTime(const sim::RobotParams& params, const PlantOptions& o, PlantLink& link) {
   FaultOptions faults = o.faults;
   faults.latency_ms *= o.time_scale;  // --latency-ms is plant time, like every other time
-  PlantBus bus(o.iface, o.log_path, faults);
+  PlantBus bus(link, o.log_path, faults);
   if (o.warm_up) {
-    sim::Plant warm(params, sim::DropSetup{o.psi0_deg, o.theta0_deg, o.seed});
+    sim::Plant warm(params, o.drop);
     for (int k = 0; !warm.done(); ++k) {
       warm.SetServoCommand(k % 2, (k / 20) % 2 == 0 ? 5.0 : -5.0);  // move the joints too
       warm.StepImuPeriod();

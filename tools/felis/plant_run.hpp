@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
-// The two run modes of `felis plant --can IFACE` (cmd_plant.cpp parses the options):
-// lockstep (plant_lockstep.cpp, hal/socketcan/README.md "Lockstep handshake") and real time
-// (plant_realtime.cpp: the wall clock paces the 1 kHz IMU, servos reply to each command).
+// The two run modes of the plant as a CAN peer: lockstep (plant_lockstep.cpp,
+// hal/socketcan/README.md "Lockstep handshake"; `felis plant --can IFACE --lockstep` and
+// `felis pil`) and real time (plant_realtime.cpp: the wall clock paces the 1 kHz IMU, servos
+// reply to each command; `felis plant --can IFACE`). Both run over any PlantLink.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -15,9 +17,8 @@
 namespace felis::tools {
 
 struct PlantOptions {
-  std::string iface, log_path;
-  double psi0_deg = 180.0, theta0_deg = 0.0;
-  uint64_t seed = 1;
+  std::string log_path;
+  sim::DropSetup drop;  // initial posture, seed of the IMU bias and noise
   bool lockstep = false;
   int hello_timeout_s = 20;
   int time_scale = 1;       // real time: wall ns per plant ns
@@ -28,6 +29,8 @@ struct PlantOptions {
   int reply_rate_hz = 1000;
   bool warm_up = true;  // real time: fly a throwaway drop before the clock starts
   FaultOptions faults;
+  // Lockstep: called at the start of every step (progress reports).
+  std::function<void(uint32_t step)> on_step;
 };
 
 struct PlantRun {
@@ -36,9 +39,9 @@ struct PlantRun {
   nlohmann::json bus;      // PlantBus::Report() plus the mode's own figures
 };
 
-// Both throw std::runtime_error on a bus or protocol failure.
-PlantRun RunLockstep(const sim::RobotParams& params, const PlantOptions& o);
-PlantRun RunRealTime(const sim::RobotParams& params, const PlantOptions& o);
+// Both fly one drop over `link` and throw std::runtime_error on a bus or protocol failure.
+PlantRun RunLockstep(const sim::RobotParams& params, const PlantOptions& o, PlantLink& link);
+PlantRun RunRealTime(const sim::RobotParams& params, const PlantOptions& o, PlantLink& link);
 
 // Waits (at most timeout_s) for the controller's CONTROL hello in `mode`; throws if none
 // arrives or the controller announces the other mode.
