@@ -39,6 +39,10 @@ set(FELIS_DEFAULT_POLICY "${CMAKE_SOURCE_DIR}/config/policies/paper.qtab"
 if(NOT EXISTS ${FELIS_DEFAULT_POLICY})
   message(FATAL_ERROR "FELIS_DEFAULT_POLICY: no file ${FELIS_DEFAULT_POLICY}")
 endif()
+# The table's path, for whoever compares the image's flight with `felis drop --policy` (the
+# processor-in-the-loop tests, tests/pil).
+file(GENERATE OUTPUT ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/felis-fw.policy.txt
+     CONTENT "${FELIS_DEFAULT_POLICY}\n")
 set(policy_src ${CMAKE_CURRENT_BINARY_DIR}/gen/default_policy.cpp)
 message(STATUS "Cortex-M images: embedding the policy table ${FELIS_DEFAULT_POLICY}")
 add_custom_command(OUTPUT ${policy_src}

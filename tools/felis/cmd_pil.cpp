@@ -14,6 +14,7 @@
 // .felis.qemu_machine its frame port writes), or --machine.
 #include <elf.h>
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/socket.h>
@@ -56,7 +57,25 @@ struct PilOptions {
   DropOptions drop;
   PlantOptions plant;
   std::string image, machine, qemu = "qemu-system-arm";
+  int cpu = -2;  // -2: the CPU felis starts on; -1: no pinning
 };
+
+// Pins this process (and so the QEMU it starts) to one CPU. The lockstep run is a serial
+// ping-pong, one byte at a time through QEMU's UART, so nothing runs in parallel anyway; but
+// every byte wakes a thread, and on a loaded host a wake-up on the other core waits for that
+// core (measured here at load 5-6 on 2 cores: 110-145 lockstep steps/s unpinned, 210-225 on
+// one CPU). Returns the CPU, or -1 when not pinned.
+int PinToOneCpu(int requested) {
+  if (requested == -1) return -1;
+  const int cpu = requested >= 0 ? requested : sched_getcpu();
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  if (cpu < 0 || sched_setaffinity(0, sizeof set, &set) != 0)
+    throw std::runtime_error("--cpu " + std::to_string(cpu) + ": cannot run on that CPU (" +
+                             strerror(errno) + ")");
+  return cpu;
+}
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -277,6 +296,11 @@ Runner AddPilCommand(CLI::App& app, const CommonOptions& common) {
   app.add_option("--machine", o->machine,
                  "QEMU machine (default: the one the image was built for, e.g. mps2-an386)");
   app.add_option("--qemu", o->qemu, "qemu-system-arm to run")->capture_default_str();
+  app.add_option("--cpu", o->cpu,
+                 "run felis and QEMU on this one CPU (default: the CPU felis starts on; -1: "
+                 "leave it to the scheduler); a lockstep run over a UART is a serial ping-pong, "
+                 "twice as fast on one CPU of a loaded host")
+      ->check(CLI::Range(-1, 4095));
   AddDropOptions(app, &o->drop);
   CLI::Option* at = AddPlantOptions(app, &o->plant);
   return [&common, o, at]() {
@@ -300,6 +324,7 @@ Runner AddPilCommand(CLI::App& app, const CommonOptions& common) {
                                ": not found or not executable (install qemu-system-arm, or "
                                "pass --qemu PATH)");
 
+    const int cpu = PinToOneCpu(o->cpu);
     const TempDir dir;
     const std::string sock = dir.File("can0.sock"), console = dir.File("console.txt"),
                       qemu_err = dir.File("qemu.stderr");
@@ -326,7 +351,8 @@ Runner AddPilCommand(CLI::App& app, const CommonOptions& common) {
         o->image};
     std::string cmdline;
     for (const std::string& a : argv) cmdline += (cmdline.empty() ? "" : " ") + a;
-    std::fprintf(stderr, "pil: %s on %s (slcan over UART1)\n", o->image.c_str(), machine.c_str());
+    std::fprintf(stderr, "pil: %s on %s (slcan over UART1)%s\n", o->image.c_str(), machine.c_str(),
+                 cpu >= 0 ? (", CPU " + std::to_string(cpu)).c_str() : "");
     const int64_t t0 = sc::MonotonicNs();
     Qemu qemu(argv, qemu_err);
     // Every failure from here on shows what the image and QEMU said.

@@ -1,0 +1,53 @@
+# SPDX-License-Identifier: MIT
+# Processor in the loop (ctest label pil): the Cortex-M4 and Cortex-M3 flight images under
+# qemu-system-arm fly the Bullet plant over slcan (felis pil) and must land exactly as the
+# in-process loop (felis drop) does with the table they embed; a silenced servo must trip the
+# image's watchdog. The images come from the cross build trees (the presets' build/cortex-m4 and
+# build/cortex-m3 unless FELIS_PIL_M4_BUILD / FELIS_PIL_M3_BUILD say otherwise); the fixture
+# test pil.images builds them first (configuring a tree from its preset if needed), so
+# `ctest -L pil` needs no other step, and a missing image fails the tests: they never skip.
+if(NOT TARGET felis)
+  return()
+endif()
+set(FELIS_PIL_M4_BUILD ${PROJECT_SOURCE_DIR}/build/cortex-m4 CACHE PATH
+    "Cortex-M4 build tree whose felis-fw.elf the pil tests fly")
+set(FELIS_PIL_M3_BUILD ${PROJECT_SOURCE_DIR}/build/cortex-m3 CACHE PATH
+    "Cortex-M3 build tree whose felis-fw.elf the pil tests fly")
+set(pil_test ${CMAKE_CURRENT_SOURCE_DIR}/pil_test.py)
+set(pil_out ${CMAKE_CURRENT_BINARY_DIR}/out)
+
+add_test(NAME pil.images
+         COMMAND sh -c "\"$1\" \"$2\" \"$3\" cortex-m4 && \"$1\" \"$2\" \"$4\" cortex-m3"
+                 build_images ${CMAKE_CURRENT_SOURCE_DIR}/build_images.sh ${PROJECT_SOURCE_DIR}
+                 ${FELIS_PIL_M4_BUILD} ${FELIS_PIL_M3_BUILD})
+set_tests_properties(pil.images PROPERTIES LABELS pil TIMEOUT 900 FIXTURES_SETUP pil_images)
+
+# One fall per test (8-20 s each under QEMU, depending on the host's load), so ctest -j spreads
+# them. The starts: upside down, on its side, 45 deg the other way, and five of felis eval's
+# `random` kind with IMU noise and 10 % robot randomization.
+foreach(core m4 m3)
+  string(TOUPPER ${core} CORE)
+  set(build ${FELIS_PIL_${CORE}_BUILD})
+  # name|arguments, the arguments separated by '|' too (list items cannot hold ';').
+  set(cases "psi180|--psi0|180" "psi90|--psi0|90" "psi-45|--psi0|-45")
+  foreach(i 0 1 2 3 4)
+    list(APPEND cases "random${i}|--random|${i}|--randomize|10")
+  endforeach()
+  foreach(c ${cases})
+    string(REPLACE "|" ";" c "${c}")
+    list(POP_FRONT c name)
+    set(args ${c})
+    add_test(NAME pil.${core}.${name}
+             COMMAND /usr/bin/python3 ${pil_test} compare --felis $<TARGET_FILE:felis>
+                     --build ${build} --out ${pil_out}/${core} --name ${name} ${args})
+  endforeach()
+  add_test(NAME pil.${core}.watchdog_servo2
+           COMMAND /usr/bin/python3 ${pil_test} watchdog --felis $<TARGET_FILE:felis>
+                   --build ${build} --out ${pil_out}/${core} --name watchdog_servo2)
+endforeach()
+add_test(NAME pil.m4.lossy_bus_differs
+         COMMAND /usr/bin/python3 ${pil_test} lossy --felis $<TARGET_FILE:felis>
+                 --build ${FELIS_PIL_M4_BUILD} --out ${pil_out}/m4 --name lossy)
+get_property(pil_tests DIRECTORY PROPERTY TESTS)
+list(REMOVE_ITEM pil_tests pil.images)
+set_tests_properties(${pil_tests} PROPERTIES LABELS pil TIMEOUT 300 FIXTURES_REQUIRED pil_images)
