@@ -13,8 +13,11 @@ tree (BUILD/bin/felis-fw.elf) under qemu-system-arm flies the Bullet plant over 
       something else. The pil run's candump log must read and decode with dbc/felis.dbc
       (tests/hil/check_logs.py). --random I flies case I of `felis eval --initial random:5`.
   pil_test.py lossy    --felis BIN --build DIR --out DIR --name N
-      With 1 % of the plant's IMU and reply frames dropped (--drop-fraction), the pil landing
-      must differ from the in-process one: the bit-for-bit comparison sees a perturbed bus.
+      From 90 deg with 5 % of the plant's IMU and reply frames dropped (--drop-fraction), the
+      pil landing must differ from the in-process one: the bit-for-bit comparison sees a
+      perturbed bus. (From 180 deg it did not, at 1 % and at 5 %: the IMU samples and replies
+      lost there changed no servo command, and the landing depends on nothing else; at 20 % it
+      did, by 0.15 deg of roll.)
   pil_test.py watchdog --felis BIN --build DIR --out DIR --name N
       Servo 2 silenced at 0.5 s (in free fall): from the pil run's candump log, decoded with the
       DBC, the image's telemetry shows the servo-2 fault 60-71 ms (lockstep: exact firmware
@@ -148,14 +151,14 @@ def cmd_compare(a):
 def cmd_lossy(a):
     image, policy = image_and_policy(a.build)
     os.makedirs(a.out, exist_ok=True)
-    drop = run([a.felis, 'drop', '--policy', policy, '--json'], 'drop')
+    drop = run([a.felis, 'drop', '--policy', policy, '--json', '--psi0=90'], 'drop')
     log = os.path.join(a.out, a.name + '.log')
-    got = pil(a.felis, image, ['--drop-fraction', '0.01'], log)
+    got = pil(a.felis, image, ['--psi0=90', '--drop-fraction=0.05'], log)
     print(f'IN-PROCESS {drop.stdout.strip()}\nPIL LOSSY  {got.stdout.strip()}')
     if got.returncode not in (0, 2) or '"landed"' not in got.stdout:
-        fail(f'felis pil --drop-fraction 0.01 exit {got.returncode}')
+        fail(f'felis pil --drop-fraction 0.05 exit {got.returncode}')
     if got.stdout == drop.stdout:
-        fail('1 % of the frames dropped and the landing is still the in-process one')
+        fail('5 % of the frames dropped and the landing is still the in-process one')
     print(f'PIL PASS {a.name}: a lossy bus lands otherwise, the comparison sees it')
 
 

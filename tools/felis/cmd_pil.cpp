@@ -16,6 +16,7 @@
 #include <fcntl.h>
 #include <sched.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
@@ -64,10 +65,31 @@ struct PilOptions {
 // ping-pong, one byte at a time through QEMU's UART, so nothing runs in parallel anyway; but
 // every byte wakes a thread, and on a loaded host a wake-up on the other core waits for that
 // core (measured here at load 5-6 on 2 cores: 110-145 lockstep steps/s unpinned, 210-225 on
-// one CPU). Returns the CPU, or -1 when not pinned.
+// one CPU). Without a CPU asked for, concurrent runs (ctest -j) spread over the CPUs: each
+// takes the first CPU, from the one it runs on, whose lock file (/tmp/felis-pil-cpuN.lock)
+// no other run holds; the lock is held until the process ends. Returns the CPU, or -1 when
+// not pinned.
 int PinToOneCpu(int requested) {
   if (requested == -1) return -1;
-  const int cpu = requested >= 0 ? requested : sched_getcpu();
+  int cpu = requested;
+  if (cpu < 0) {
+    cpu_set_t allowed;
+    CPU_ZERO(&allowed);
+    sched_getaffinity(0, sizeof allowed, &allowed);
+    const int here = sched_getcpu();
+    cpu = here;
+    for (int i = 0; i < CPU_SETSIZE; ++i) {
+      const int c = (here + i) % CPU_SETSIZE;
+      if (!CPU_ISSET(c, &allowed)) continue;
+      const std::string lock = "/tmp/felis-pil-cpu" + std::to_string(c) + ".lock";
+      const int fd = open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+      if (fd >= 0 && flock(fd, LOCK_EX | LOCK_NB) == 0) {
+        cpu = c;  // fd stays open: the lock lasts as long as this run
+        break;
+      }
+      if (fd >= 0) close(fd);
+    }
+  }
   cpu_set_t set;
   CPU_ZERO(&set);
   CPU_SET(cpu, &set);
