@@ -48,6 +48,10 @@ endforeach()
 add_test(NAME pil.m4.lossy_bus_differs
          COMMAND /usr/bin/python3 ${pil_test} lossy --felis $<TARGET_FILE:felis>
                  --build ${FELIS_PIL_M4_BUILD} --out ${pil_out}/m4 --name lossy)
+# Bad input and images that do not fly: clear errors (pil_cli.cmake).
+add_test(NAME pil.cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
+         -DIMAGE_DIR=${FELIS_PIL_M4_BUILD}/bin -P ${CMAKE_CURRENT_SOURCE_DIR}/pil_cli.cmake)
 get_property(pil_tests DIRECTORY PROPERTY TESTS)
 list(REMOVE_ITEM pil_tests pil.images)
 set_tests_properties(${pil_tests} PROPERTIES LABELS pil TIMEOUT 300 FIXTURES_REQUIRED pil_images)
+set_tests_properties(pil.cli PROPERTIES LABELS "pil;cli")

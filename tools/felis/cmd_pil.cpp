@@ -265,7 +265,7 @@ int ListenUnix(const std::string& path) {
   if (path.size() >= sizeof addr.sun_path)
     throw std::runtime_error(path + ": socket path too long (set TMPDIR to a shorter directory)");
   std::memcpy(addr.sun_path, path.c_str(), path.size() + 1);
-  const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
   if (fd < 0 || bind(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0 ||
       listen(fd, 1) != 0) {
     const std::string why = strerror(errno);
@@ -412,7 +412,11 @@ Runner AddPilCommand(CLI::App& app, const CommonOptions& common) {
       run = RunLockstep(params, po, link);
       t_end = sc::MonotonicNs();
     } catch (const std::exception& e) {
-      throw failure(std::string("the lockstep run failed: ") + e.what());
+      qemu.Wait(1.0);  // an image that stopped has usually ended by now
+      throw failure(std::string(qemu.running()
+                                    ? "the lockstep run failed: "
+                                    : "the image stopped before the end of its flight: ") +
+                    e.what());
     }
     if (!qemu.Wait(kExitTimeoutS))
       throw failure("the image did not exit within " +
