@@ -53,6 +53,8 @@ constexpr uintptr_t kNvicIspr0 = 0xE000E200u;  // set-pending
 // every tick, so the ring only has to hold a few steps' worth.
 constexpr uint32_t kRxRingBytes = 512;
 static_assert((kRxRingBytes & (kRxRingBytes - 1)) == 0, "ring indices wrap by masking");
+// A stream of bytes that never completes a line must not stop a wait from ending.
+constexpr uint32_t kBytesPerClockRead = 32;
 
 volatile uint32_t& Reg(uintptr_t address) {
   return *reinterpret_cast<volatile uint32_t*>(address);
@@ -105,16 +107,25 @@ class SlcanUartPort final : public canbus::FramePort {
   }
 
   bool Receive(can::Frame* frame, uint32_t wait_us) override {
+    if (DecodeBuffered(frame)) return true;
+    if (wait_us == 0) return false;
+    // The clock is read on wake-ups that brought no byte (SysTick's, every 1 ms) and every
+    // kBytesPerClockRead wake-ups otherwise: NowUs() costs a 64-bit division, more than the
+    // RX interrupt and the decoding of a byte together, and a step brings ~100 bytes.
     const uint32_t start_us = NowUs();
-    for (;;) {
-      if (DecodeBuffered(frame)) return true;
-      if (wait_us == 0 || NowUs() - start_us >= wait_us) return false;
-      // Sleep until the next byte (or the next SysTick, which bounds the wait). Interrupts are
-      // masked around the check, so a byte that lands between it and WFI still wakes the core
-      // (a pending interrupt ends WFI even while PRIMASK holds it off).
+    for (uint32_t wakes = 0;; ++wakes) {
       asm volatile("cpsid i" ::: "memory");
-      if (g_rx_head == g_rx_tail) asm volatile("wfi");
+      const bool empty = g_rx_head == g_rx_tail;
+      // Sleep until the next byte (or the next SysTick, which bounds the wait). Interrupts are
+      // masked around the check, so a byte that lands between it and WFI still wakes the
+      // core (a pending interrupt ends WFI even while PRIMASK holds it off).
+      if (empty) asm volatile("wfi");
       asm volatile("cpsie i" ::: "memory");
+      const bool got_bytes = g_rx_head != g_rx_tail;
+      if (DecodeBuffered(frame)) return true;
+      if ((!got_bytes || wakes % kBytesPerClockRead == 0) && NowUs() - start_us >= wait_us) {
+        return false;
+      }
     }
   }
 

@@ -16,6 +16,12 @@
  * With profile=N it also attributes the instructions executed inside regions to the function
  * (ELF symbol) they belong to and prints the N largest:
  *   insncount: profile count=81234 sym=_ZN5felis2fw9Estimator6UpdateE...
+ * With call=PREFIX (for an image without markers, such as the flight image under felis pil)
+ * it also counts every call of the function whose symbol starts with PREFIX, callees and
+ * interrupts taken meanwhile included: from its entry to the first instruction executed
+ * again in the symbol that called it (so a recursive function is not supported). At exit:
+ *   insncount: call=<symbol> n=1239 sum=... min=... max=...
+ *   insncount: call_counts=<count of call 0>,<call 1>,...
  * Single vCPU only (the Cortex-M boards have one). */
 #include <stdbool.h>
 #include <stdint.h>
@@ -74,6 +80,17 @@ static struct sym_count g_syms[kMaxSyms];
 static int g_n_syms;
 static struct sym_count g_sym_other = {"(other)", 0};
 
+/* call=PREFIX: the calls of one function. */
+static char g_call_prefix[256];
+static const char* g_call_sym;           /* the matched symbol, once seen */
+static uint64_t g_call_entry_pc = UINT64_MAX;
+static const char* g_last_sym;           /* symbol of the last executed instruction */
+static const char* g_call_caller;        /* while in a call: the symbol it returns to */
+static bool g_in_call;
+static uint64_t g_call_begin;
+static uint64_t* g_call_counts;
+static size_t g_n_calls, g_cap_calls;
+
 /* Slot of a symbol name (QEMU's symbol strings live as long as the loaded ELF). */
 static struct sym_count* sym_slot(const char* name) {
   if (name == NULL) name = "(no symbol)";
@@ -121,6 +138,31 @@ static void on_tag(unsigned int vcpu, void* u) {
   k->n++;
 }
 
+static void on_call_entry(unsigned int vcpu, void* u) {
+  (void)vcpu;
+  (void)u;
+  if (g_in_call) return;
+  g_in_call = true;
+  g_call_begin = g_count;
+  g_call_caller = g_last_sym;
+}
+
+/* Every instruction when call= is given (after on_call_entry on the entry instruction). */
+static void on_insn_track(unsigned int vcpu, void* u) {
+  (void)vcpu;
+  const char* sym = u;
+  if (g_in_call && sym == g_call_caller) {
+    if (g_n_calls == g_cap_calls) {
+      g_cap_calls = g_cap_calls ? 2 * g_cap_calls : 4096;
+      g_call_counts = realloc(g_call_counts, g_cap_calls * sizeof *g_call_counts);
+      if (g_call_counts == NULL) abort();
+    }
+    g_call_counts[g_n_calls++] = g_count - g_call_begin;
+    g_in_call = false;
+  }
+  g_last_sym = sym;
+}
+
 /* Registers cb on insn if it is the entry instruction of symbol `want` (the first address
  * at which the symbol was seen is its entry: translation blocks start at function entries
  * when the function is called). */
@@ -154,6 +196,18 @@ static void tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb* tb) {
         }
       }
     }
+    if (g_call_prefix[0] != '\0') {
+      if (sym != NULL && strncmp(sym, g_call_prefix, strlen(g_call_prefix)) == 0) {
+        if (g_call_sym == NULL) g_call_sym = sym;
+        if (g_call_entry_pc == UINT64_MAX) g_call_entry_pc = pc;
+        if (pc == g_call_entry_pc) {
+          qemu_plugin_register_vcpu_insn_exec_cb(insn, on_call_entry, QEMU_PLUGIN_CB_NO_REGS,
+                                                 NULL);
+        }
+      }
+      qemu_plugin_register_vcpu_insn_exec_cb(insn, on_insn_track, QEMU_PLUGIN_CB_NO_REGS,
+                                             (void*)sym);
+    }
     qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &g_count, 1);
     if (g_profile_top > 0) {
       qemu_plugin_register_vcpu_insn_exec_cb(insn, on_insn_profile, QEMU_PLUGIN_CB_NO_REGS,
@@ -181,6 +235,25 @@ static void at_exit(qemu_plugin_id_t id, void* u) {
       qemu_plugin_outs(line);
     }
   }
+  if (g_call_prefix[0] != '\0') {
+    uint64_t sum = 0, lo = UINT64_MAX, hi = 0;
+    for (size_t i = 0; i < g_n_calls; i++) {
+      sum += g_call_counts[i];
+      lo = g_call_counts[i] < lo ? g_call_counts[i] : lo;
+      hi = g_call_counts[i] > hi ? g_call_counts[i] : hi;
+    }
+    snprintf(line, sizeof line, "insncount: call=%.200s n=%llu sum=%llu min=%llu max=%llu\n",
+             g_call_sym ? g_call_sym : g_call_prefix, (unsigned long long)g_n_calls,
+             (unsigned long long)sum, (unsigned long long)(g_n_calls ? lo : 0),
+             (unsigned long long)hi);
+    qemu_plugin_outs(line);
+    qemu_plugin_outs("insncount: call_counts=");
+    for (size_t i = 0; i < g_n_calls; i++) {
+      snprintf(line, sizeof line, i ? ",%llu" : "%llu", (unsigned long long)g_call_counts[i]);
+      qemu_plugin_outs(line);
+    }
+    qemu_plugin_outs("\n");
+  }
   snprintf(line, sizeof line, "insncount: total=%llu\n", (unsigned long long)g_count);
   qemu_plugin_outs(line);
 }
@@ -195,6 +268,8 @@ __attribute__((visibility("default"))) int qemu_plugin_install(qemu_plugin_id_t 
       snprintf(k->name, sizeof k->name, "%s", argv[i] + 4);
       snprintf(k->symbol, sizeof k->symbol, "bench_tag_%s", argv[i] + 4);
       k->entry_pc = UINT64_MAX;
+    } else if (strncmp(argv[i], "call=", 5) == 0) {
+      snprintf(g_call_prefix, sizeof g_call_prefix, "%s", argv[i] + 5);
     } else if (strncmp(argv[i], "profile=", 8) == 0) {
       g_profile_top = atoi(argv[i] + 8);
     } else {

@@ -18,6 +18,12 @@ instructions of Step() itself, callees included.
 build/target-bench/baseline-REV, its own build trees there; the work tree is not touched) and
 prints both side by side: the before/after of a change in one run.
 --selftest only checks the plugin: a 100-NOP region must count exactly 100 (ctest smoke run).
+--pil FELIS measures the flight image itself in closed loop instead: felis-fw.elf flies the
+Bullet plant under `FELIS pil` (lockstep over slcan) from psi0 180, 90 and -45 deg with the
+plugin counting every Controller::Step() call (call=, no markers needed), split into held /
+falling / policy / landed by the release and impact ticks the image reports; plus the whole
+image's instructions per lockstep step (the slcan port's RX interrupt and line decoding,
+the CAN board, the controller).
 """
 import argparse
 import json
@@ -139,6 +145,69 @@ def bench(preset, build_dir, plugin, do_build, profile, root=ROOT, label=None):
             "profile": prof}
 
 
+PIL_STARTS = ("180", "90", "-45")
+STEP_SYMBOL = "_ZN5felis2fw10Controller4Step"
+
+
+def pil_bench(preset, build_dir, plugin, felis, do_build):
+    """Instructions per Controller::Step() of felis-fw.elf flying closed loop under felis pil."""
+    if do_build:
+        subprocess.run(["cmake", "--build", build_dir, "--target", "felis-fw"], check=True,
+                       stdout=subprocess.DEVNULL)
+    elf = os.path.join(build_dir, "bin", "felis-fw.elf")
+    work = os.path.join(build_dir, "pil-bench")
+    os.makedirs(work, exist_ok=True)
+    log = os.path.join(work, "plugin.log")
+    wrapper = os.path.join(work, "qemu-with-plugin.sh")
+    with open(wrapper, "w", encoding="utf-8") as f:
+        f.write(f"#!/bin/sh\nexec qemu-system-arm -plugin '{plugin},call={STEP_SYMBOL}' "
+                f"-d plugin -D '{log}' \"$@\"\n")
+    os.chmod(wrapper, 0o755)
+    phases = {k: [] for k in ("held", "falling", "policy", "landed")}
+    per_step = []
+    for psi0 in PIL_STARTS:
+        proc = subprocess.run([felis, "pil", "--image", elf, "--qemu", wrapper, "--json",
+                               f"--psi0={psi0}"], capture_output=True, text=True, timeout=600)
+        if proc.returncode not in (0, 2):
+            sys.exit(f"felis pil exit {proc.returncode}:\n{proc.stderr}")
+        m = re.search(r"ticks (\d+), phase \d+, release tick (\d+), impact tick (\d+)",
+                      proc.stderr)
+        text = open(log, encoding="utf-8").read()
+        c = re.search(r"insncount: call_counts=([\d,]+)", text)
+        total = re.search(r"insncount: total=(\d+)", text)
+        if not m or not c or not total:
+            sys.exit(f"felis pil --psi0 {psi0}: no tick counts:\n{proc.stderr}\n{text[:2000]}")
+        ticks, release, impact = (int(g) for g in m.groups())
+        counts = [int(x) for x in c.group(1).split(",")]
+        if len(counts) != ticks:
+            sys.exit(f"{len(counts)} Step() calls counted for {ticks} ticks")
+        for t, n in enumerate(counts):
+            if t < release:
+                phases["held"].append(n)
+            elif t >= impact:
+                phases["landed"].append(n)
+            elif (t - release) % 100 == 0:  # a policy decision every 100 ms from release
+                phases["policy"].append(n)
+            else:
+                phases["falling"].append(n)
+        per_step.append(int(total.group(1)) / ticks)
+    label = f"{preset} pil"
+    print(f"[{label}] instructions per Controller::Step() of felis-fw.elf in closed loop "
+          f"(felis pil, psi0 {', '.join(PIL_STARTS)} deg; exact, QEMU TCG plugin):")
+    rows = {}
+    for kind, v in phases.items():
+        rows[kind] = (len(v), sum(v) / max(1, len(v)), min(v or [0]), max(v or [0]))
+        n, mean, lo, hi = rows[kind]
+        print(f"[{label}]   {kind:8s} n={n:5d} mean {mean:8.1f} min {lo:6d} max {hi:6d}")
+    fall = phases["falling"] + phases["policy"]
+    fall_mean = sum(fall) / max(1, len(fall))
+    print(f"[{label}]   whole fall (falling+policy ticks) mean {fall_mean:.1f}; the whole image "
+          f"per lockstep step (port, CAN board, controller) "
+          f"{', '.join(f'{x:.0f}' for x in per_step)}")
+    return {"preset": preset, "pil_ticks": rows, "pil_fall_mean": fall_mean,
+            "pil_image_per_step": per_step}
+
+
 def export_revision(rev):
     """The tree of git revision rev under build/target-bench/baseline-<sha> (kept between
     runs, so its build trees are incremental)."""
@@ -181,11 +250,20 @@ def main():
                     help="also measure git revision REV and print before/after")
     ap.add_argument("--profile", type=int, default=0, metavar="N",
                     help="also print the N functions Step() spends most instructions in")
+    ap.add_argument("--pil", metavar="FELIS",
+                    help="measure felis-fw.elf flying closed loop under FELIS pil instead")
     args = ap.parse_args()
     if args.selftest:
         build_dir = os.path.abspath(args.build_dir)
         return selftest(build_dir, build_plugin(os.path.join(build_dir, "bench")))
     plugin = build_plugin(os.path.join(ROOT, "build", "target-bench"))
+    if args.pil:
+        results = [pil_bench(p, os.path.join(ROOT, "build", p), plugin,
+                             os.path.abspath(args.pil), not args.no_build) for p in args.presets]
+        if args.json:
+            with open(args.json, "w", encoding="utf-8") as f:
+                json.dump(results, f, indent=1)
+        return 0
     results = [bench(p, os.path.join(ROOT, "build", p), plugin, not args.no_build, args.profile)
                for p in args.presets]
     if args.baseline:
