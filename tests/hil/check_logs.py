@@ -11,7 +11,7 @@
 5. if LOG's sibling LOG_commands.csv exists (what the controller asked for, in micro-SI), the
    servo command frames in the log decode with the DBC's scaling to those commands, in order,
    within half an LSB.
-Usage: check_logs.py --dbc felis.dbc --log run.log [--iface vcan0]
+Usage: check_logs.py --dbc felis.dbc --log run.log [--iface NAME (default: the log's own)]
 """
 import argparse
 import csv
@@ -74,15 +74,16 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('--dbc', required=True)
     ap.add_argument('--log', required=True)
-    ap.add_argument('--iface', default='vcan0', help='bus name in the log (log2asc channel 1)')
+    ap.add_argument('--iface', help="bus name for log2asc (default: the log's first frame's)")
     a = ap.parse_args()
     dbc = parse_dbc(a.dbc)
     frames = list(can.LogReader(a.log))
     lines = sum(1 for ln in open(a.log) if ln.strip())
     if not frames or len(frames) != lines:
         sys.exit(f'FAIL python-can LogReader read {len(frames)} of {lines} lines of {a.log}')
+    iface = a.iface or frames[0].channel
     with tempfile.NamedTemporaryFile(suffix='.asc') as asc:
-        subprocess.run(['log2asc', '-I', a.log, '-O', asc.name, a.iface], check=True)
+        subprocess.run(['log2asc', '-I', a.log, '-O', asc.name, iface], check=True)
         asc_frames = [ln for ln in open(asc.name) if re.match(r'^\s*\d+\.\d+\s+\d+\s+[0-9A-Fa-f]+x?\s+Rx', ln)]
     if len(asc_frames) != len(frames):
         sys.exit(f'FAIL log2asc wrote {len(asc_frames)} frames for {len(frames)}')

@@ -10,7 +10,13 @@
 # Then the logs (copied out of the VM over the console) are read by python-can's LogReader and
 # can-utils' log2asc, and the servo commands in them are decoded with the DBC's scaling and
 # compared with the commands the test logged (check_logs.py).
-# Usage: run_vcan.sh --work DIR --qemu-exit BIN [--aux BIN]... -- TEST_BIN [TEST_BIN...]
+# With --mcu ELF (always in the VM): a Cortex-M flight image joins the VM as a CAN node. It runs
+# in its own qemu-system-arm on this host, its slcan UART (UART1, hal/cortexm) joined through a
+# unix socket to the VM's third serial line, /dev/ttyS2, which the test attaches as a SocketCAN
+# interface (slcand, the kernel's slcan module, loaded here). The image is started when the VM
+# console says MCU_READY (the test has attached the line and started its plant), so none of
+# its hellos fall on a line nobody reads; its console is printed after the run.
+# Usage: run_vcan.sh --work DIR --qemu-exit BIN [--aux BIN]... [--mcu ELF] -- TEST_BIN...
 # Env: FELIS_DBC (default: ../../dbc/felis.dbc), FELIS_HIL_FORCE_VM=1, QEMU_TIMEOUT_S (120),
 #      QEMU_SMP (default 1: on a loaded host one vCPU is faster, because a frame to a process
 #      on the other, halted vCPU waits for the host to schedule that vCPU's thread: measured
@@ -19,12 +25,13 @@
 #      broken one to prove that a VM that cannot start fails the test)
 set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
-WORK= QEMU_EXIT= AUX=()
+WORK= QEMU_EXIT= AUX=() MCU=
 while [ $# -gt 0 ]; do
   case "$1" in
     --work) WORK=$2; shift 2 ;;
     --qemu-exit) QEMU_EXIT=$2; shift 2 ;;
     --aux) AUX+=("$2"); shift 2 ;;  # helper binary the tests start (copied to /aux, not run)
+    --mcu) MCU=$2; shift 2 ;;
     --) shift; break ;;
     *) echo "run_vcan: unknown argument $1" >&2; exit 2 ;;
   esac
@@ -49,7 +56,7 @@ check_logs() {
 
 # ---------- 1. host kernel with CAN: run directly ----------
 host_vcan=0
-if [ "${FELIS_HIL_FORCE_VM:-0}" != 1 ]; then
+if [ "${FELIS_HIL_FORCE_VM:-0}" != 1 ] && [ -z "$MCU" ]; then
   if ip link show vcan0 >/dev/null 2>&1; then
     ip link set vcan0 up 2>/dev/null || true; host_vcan=1
   elif ip link add dev vcan0 type vcan 2>/dev/null && ip link set vcan0 up; then
@@ -98,7 +105,16 @@ IR=$WORK/initramfs; rm -rf "$IR"
 mkdir -p "$IR"/{bin,sbin,proc,sys,dev,tmp,test,aux,lib/modules}
 cp /bin/busybox "$IR/bin/busybox"
 : > "$IR/lib/modules/load.order"
-for m in can can-raw can-dev vcan; do
+modules="can can-raw can-dev vcan"
+if [ -n "$MCU" ]; then
+  [ -f "$MCU" ] || fail "--mcu $MCU: no such image"
+  command -v qemu-system-arm >/dev/null || fail "qemu-system-arm missing (tools/setup-debian.sh installs qemu-system-arm)"
+  # The QEMU machine the image names (the section its slcan frame port writes).
+  MCU_MACHINE=$(readelf -p .felis.qemu_machine "$MCU" 2>/dev/null | awk '/\[/{print $NF; exit}')
+  [ -n "$MCU_MACHINE" ] || fail "--mcu $MCU: the image names no QEMU machine (.felis.qemu_machine)"
+  modules="$modules slcan"
+fi
+for m in $modules; do
   modprobe "${modprobe_dir[@]}" -S "$KVER" --show-depends "$m" | awk '$1=="insmod"{print $2}'
 done | awk '!seen[$0]++' | while read -r ko; do
   b=$(basename "$ko")
@@ -153,20 +169,50 @@ echo "TIME kernel+initramfs: $(el "$T0") s ($KPKG, initrd $(du -h "$WORK/initrd.
 T0=$(t)
 rm -f "$WORK/result.txt" "$WORK/console.log"
 set +e
+mcu_serial=()
+if [ -n "$MCU" ]; then
+  rm -f "$WORK/mcu.sock" "$WORK/mcu-console.txt" "$WORK/vm.done" "$WORK/console.raw"
+  mcu_serial=(-chardev "socket,id=mcu,path=$WORK/mcu.sock,server=on,wait=off" -serial chardev:mcu)
+  # Started in the background once the test in the VM is ready for it; it ends by itself
+  # after the plant's CONTROL end (or when the VM's end of the socket goes away).
+  (
+    until grep -q '^MCU_READY' "$WORK/console.raw" 2>/dev/null; do
+      [ -f "$WORK/vm.done" ] && exit 3  # the VM ended first: the MCU never ran
+      sleep 0.2
+    done
+    echo "HIL: starting the MCU: qemu-system-arm -M $MCU_MACHINE $(basename "$MCU")"
+    exec timeout "${QEMU_TIMEOUT_S:-120}" qemu-system-arm -M "$MCU_MACHINE" -nodefaults \
+      -nographic -monitor none -chardev "file,id=con,path=$WORK/mcu-console.txt" \
+      -serial chardev:con -chardev "socket,id=can0,path=$WORK/mcu.sock" -serial chardev:can0 \
+      -semihosting-config enable=on,target=native -kernel "$MCU" </dev/null 2>"$WORK/mcu-qemu.stderr"
+  ) &
+  mcu_pid=$!
+fi
 timeout "${QEMU_TIMEOUT_S:-120}" qemu-system-x86_64 \
   -machine pc -accel tcg -cpu max -smp "${QEMU_SMP:-1}" -m 384M \
   -kernel "$VMLINUZ" -initrd "$WORK/initrd.gz" \
   -append "console=ttyS0 panic=-1 quiet loglevel=3" \
   -display none -no-reboot -nodefaults \
-  -serial "file:$WORK/console.raw" -serial "file:$WORK/result.txt" \
+  -serial "file:$WORK/console.raw" -serial "file:$WORK/result.txt" ${mcu_serial[@]+"${mcu_serial[@]}"} \
   -device isa-debug-exit,iobase=0xf4,iosize=0x04 </dev/null
 qrc=$?
+if [ -n "$MCU" ]; then
+  touch "$WORK/vm.done"
+  mrc=0; wait "$mcu_pid" || mrc=$?
+  [ "$mrc" = 3 ] && [ ! -f "$WORK/mcu-console.txt" ] && mrc=never
+  echo "HIL: the MCU (qemu-system-arm) exit $mrc; its console:"
+  tr -d '\r' < "$WORK/mcu-console.txt" 2>/dev/null | sed 's/^/  /' || true
+fi
 set -e
 tr -d '\r' < "$WORK/console.raw" > "$WORK/console.log"
 # Console without the copied files, for the ctest output.
 awk '/^FELIS_FILE_BEGIN/{skip=1; print; next} /^FELIS_FILE_END/{skip=0} !skip' "$WORK/console.log"
 echo "TIME qemu boot+test+shutdown: $(el "$T0") s; qemu exit $qrc; result port: $(tr -d '\r' < "$WORK/result.txt" 2>/dev/null)"
 [ "$qrc" = 124 ] && fail "QEMU timed out after ${QEMU_TIMEOUT_S:-120} s"
+if [ -n "$MCU" ] && [ "$mrc" != 0 ]; then
+  sed 's/^/  qemu-system-arm: /' "$WORK/mcu-qemu.stderr" 2>/dev/null || true
+  fail "the MCU image did not finish its flight (exit $mrc; never = no MCU_READY from the VM)"
+fi
 grep -q '^VM_USERSPACE_UP' "$WORK/console.log" || fail "the VM did not start (qemu exit $qrc)"
 awk -v out="$OUT" '/^FELIS_FILE_BEGIN /{f=out "/" $2; printf "" > f; next}
   /^FELIS_FILE_END/{close(f); f=""; next} f!=""{print >> f}' "$WORK/console.log"

@@ -48,6 +48,14 @@ endforeach()
 add_test(NAME pil.m4.lossy_bus_differs
          COMMAND /usr/bin/python3 ${pil_test} lossy --felis $<TARGET_FILE:felis>
                  --build ${FELIS_PIL_M4_BUILD} --out ${pil_out}/m4 --name lossy)
+# Through a real SocketCAN interface: in the HIL VM (tests/hil/run_vcan.sh --mcu), slcand attaches
+# the M4 image's slcan UART as slcan0 and felis plant --can slcan0 --lockstep flies against it.
+if(TARGET qemu_exit)
+  add_test(NAME pil.m4.hil_slcan0
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_hil_slcan.sh ${FELIS_PIL_M4_BUILD}
+                   $<TARGET_FILE:felis> $<TARGET_FILE:qemu_exit> ${CMAKE_CURRENT_BINARY_DIR}/vm)
+endif()
+
 # Bad input and images that do not fly: clear errors (pil_cli.cmake).
 add_test(NAME pil.cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
          -DIMAGE_DIR=${FELIS_PIL_M4_BUILD}/bin -P ${CMAKE_CURRENT_SOURCE_DIR}/pil_cli.cmake)
@@ -55,3 +63,7 @@ get_property(pil_tests DIRECTORY PROPERTY TESTS)
 list(REMOVE_ITEM pil_tests pil.images)
 set_tests_properties(${pil_tests} PROPERTIES LABELS pil TIMEOUT 300 FIXTURES_REQUIRED pil_images)
 set_tests_properties(pil.cli PROPERTIES LABELS "pil;cli")
+if(TEST pil.m4.hil_slcan0)
+  set_tests_properties(pil.m4.hil_slcan0 PROPERTIES LABELS "pil;hil" TIMEOUT 400
+                       ENVIRONMENT "FELIS_DBC=${PROJECT_SOURCE_DIR}/dbc/felis.dbc;QEMU_TIMEOUT_S=300")
+endif()
