@@ -29,6 +29,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <initializer_list>
 #include <iterator>
 #include <memory>
 #include <sstream>
@@ -351,26 +352,15 @@ Runner AddPilCommand(CLI::App& app, const CommonOptions& common) {
     const std::string sock = dir.File("can0.sock"), console = dir.File("console.txt"),
                       qemu_err = dir.File("qemu.stderr");
     const int listen_fd = ListenUnix(sock);
-    const std::vector<std::string> argv = {
-        qemu_path,
-        "-M",
-        machine,
-        "-nodefaults",
-        "-nographic",
-        "-monitor",
-        "none",
-        "-chardev",
-        "file,id=console,path=" + QemuValue(console),
-        "-serial",
-        "chardev:console",
-        "-chardev",
-        "socket,id=" + std::string(kBusName) + ",path=" + QemuValue(sock),
-        "-serial",
-        "chardev:" + std::string(kBusName),
-        "-semihosting-config",
-        "enable=on,target=native",
-        "-kernel",
-        o->image};
+    std::vector<std::string> argv = {qemu_path,    "-M",       machine, "-nodefaults",
+                                     "-nographic", "-monitor", "none"};
+    auto add = [&argv](std::initializer_list<std::string> args) { argv.insert(argv.end(), args); };
+    add({"-chardev", "file,id=console,path=" + QemuValue(console),  // UART0: the text console
+         "-serial", "chardev:console"});
+    add({"-chardev", "socket,id=" + std::string(kBusName) + ",path=" + QemuValue(sock), "-serial",
+         "chardev:" + std::string(kBusName)});              // UART1: the slcan frame port
+    add({"-semihosting-config", "enable=on,target=native",  // the image's exit status
+         "-kernel", o->image});
     std::string cmdline;
     for (const std::string& a : argv) cmdline += (cmdline.empty() ? "" : " ") + a;
     std::fprintf(stderr, "pil: %s on %s (slcan over UART1)%s\n", o->image.c_str(), machine.c_str(),

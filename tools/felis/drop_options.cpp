@@ -30,8 +30,8 @@ void AddDropOptions(CLI::App& app, DropOptions* o, bool json_flag) {
       ->capture_default_str()
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--randomize", o->randomize_pct,
-                 "randomize masses and servo figures by +-PCT %, drawn from --seed (felis eval "
-                 "--randomize's robot for a case of that seed)")
+                 "randomize masses and servo figures by +-PCT % (as felis eval --randomize), "
+                 "drawn from --seed")
       ->check(CLI::Range(0.0, 50.0));
   if (json_flag) app.add_flag("--json", o->json, "print the landing as one JSON object");
 }

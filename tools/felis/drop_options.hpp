@@ -30,8 +30,8 @@ struct DropOptions {
 void AddDropOptions(CLI::App& app, DropOptions* o, bool json_flag = true);
 
 // The robot of the drop: the parameter file with the overrides (validated as the file is),
-// randomized by --randomize from --seed (the draw `felis eval` makes for a case whose seed
-// that is), then without IMU noise and bias if --noise off.
+// randomized by --randomize from --seed (sim::RandomizeParams, the draw `felis eval` makes for
+// a case from that case's seed), then without IMU noise and bias if --noise off.
 sim::RobotParams DropParams(const CommonOptions& common, const DropOptions& o);
 sim::DropSetup DropSetupOf(const DropOptions& o);
 
