@@ -16,7 +16,8 @@ add_library(felis_cortexm OBJECT
   src/${FELIS_BOARD_FRAME_PORT})
 target_include_directories(felis_cortexm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(felis_cortexm PRIVATE FELIS_BOARD_NAME="${FELIS_BOARD}"
-                           FELIS_BOARD_HAS_FPU=${FELIS_BOARD_HAS_FPU})
+                           FELIS_BOARD_HAS_FPU=${FELIS_BOARD_HAS_FPU}
+                           FELIS_QEMU_MACHINE="${FELIS_QEMU_MACHINE}")
 # felis_hal_canbus: the frame port seam and the portable CAN board above it.
 target_link_libraries(felis_cortexm PUBLIC felis_hal felis_hal_canbus felis_can_codec
                       PRIVATE felis_warnings)
@@ -39,6 +40,10 @@ set(FELIS_DEFAULT_POLICY "${CMAKE_SOURCE_DIR}/config/policies/extended.fpol"
 if(NOT EXISTS ${FELIS_DEFAULT_POLICY})
   message(FATAL_ERROR "FELIS_DEFAULT_POLICY: no file ${FELIS_DEFAULT_POLICY}")
 endif()
+# The table's path, for whoever compares the image's flight with `felis drop --policy` (the
+# processor-in-the-loop tests, tests/pil).
+file(GENERATE OUTPUT ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/felis-fw.policy.txt
+     CONTENT "${FELIS_DEFAULT_POLICY}\n")
 set(policy_src ${CMAKE_CURRENT_BINARY_DIR}/gen/default_policy.cpp)
 message(STATUS "Cortex-M images: embedding the policy table ${FELIS_DEFAULT_POLICY}")
 add_custom_command(OUTPUT ${policy_src}

@@ -23,5 +23,6 @@ Runner AddDemoCommand(CLI::App& app, const CommonOptions& common);
 Runner AddPlanCommand(CLI::App& app, const CommonOptions& common);
 Runner AddPlantCommand(CLI::App& app, const CommonOptions& common);
 Runner AddExportCommand(CLI::App& app, const CommonOptions& common);
+Runner AddPilCommand(CLI::App& app, const CommonOptions& common);
 
 }  // namespace felis::tools
