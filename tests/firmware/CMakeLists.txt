@@ -55,4 +55,4 @@ add_test(NAME fw_golden_extended_reproduces
                  -DTABLE=${CMAKE_SOURCE_DIR}/config/policies/extended.fpol
                  -DDATA=${FELIS_TEST_DATA_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/golden_extended
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/golden_extended.cmake)
-set_tests_properties(fw_golden_extended_reproduces PROPERTIES LABELS "firmware;sim" TIMEOUT 300)
+set_tests_properties(fw_golden_extended_reproduces PROPERTIES LABELS "sim" TIMEOUT 300)
