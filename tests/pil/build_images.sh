@@ -10,7 +10,10 @@ if [ ! -f "$build/build.ninja" ] && [ ! -f "$build/Makefile" ]; then
   echo "pil: configuring $build (cmake --preset $preset)"
   (cd "$src" && cmake -S . -B "$build" --preset "$preset" >/dev/null)
 fi
-echo "pil: building $build: felis-fw"
-cmake --build "$build" --target felis-fw
-test -f "$build/bin/felis-fw.elf" || { echo "pil: no $build/bin/felis-fw.elf after the build"; exit 1; }
+# felis-fw flies; pil.cli also runs felis-fw-selftest, which boots but never says hello.
+echo "pil: building $build: felis-fw felis-fw-selftest"
+cmake --build "$build" --target felis-fw felis-fw-selftest
+for elf in felis-fw felis-fw-selftest; do
+  test -f "$build/bin/$elf.elf" || { echo "pil: no $build/bin/$elf.elf after the build"; exit 1; }
+done
 test -f "$build/bin/felis-fw.policy.txt" || { echo "pil: no $build/bin/felis-fw.policy.txt"; exit 1; }
