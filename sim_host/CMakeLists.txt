@@ -33,5 +33,5 @@ target_link_libraries(felis_sim
   PRIVATE PkgConfig::BULLET64 nlohmann_json::nlohmann_json felis_warnings Threads::Threads)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/CMakeLists.txt)
-  add_subdirectory(mujoco)  # felis_mujoco: the MuJoCo copy for cross-engine tests (owner: mj)
+  add_subdirectory(mujoco)  # felis_mujoco: the MuJoCo copy for cross-engine tests
 endif()

@@ -19,7 +19,7 @@ packages=(
   # the VM's initramfs is the static busybox, which tests/hil/run_vcan.sh checks with `file`)
   clang-14 libclang-rt-14-dev can-utils python3-can qemu-system-x86 linux-image-amd64 busybox-static
   file cpio kmod python3-canmatrix
-  # ---- demo report (tools/report; owner: demo): headless Chromium for its browser test, node
+  # ---- demo report (tools/report): headless Chromium for its browser test, node
   chromium nodejs
 )
 # ---- demo report: npm ships inside some nodejs builds (NodeSource) and as Debian's own package

@@ -38,7 +38,7 @@ add_test(NAME felis_deployable_policy_eval_drop_same COMMAND ${CMAKE_COMMAND}
 set_tests_properties(felis_export_cli felis_export_matches_committed
                      felis_deployable_policy_eval_drop_same PROPERTIES LABELS "sim;cli" TIMEOUT 300)
 
-# ---- MuJoCo cross-engine tests (owner: mj; tests/sim/mujoco builds test_cross_engine.cpp) ----
+# ---- MuJoCo cross-engine tests (tests/sim/mujoco builds test_cross_engine.cpp) ----
 # felis_mujoco is absent only with FELIS_REQUIRE_ALL=OFF, whose configure warned.
 if(TARGET felis_mujoco)
   add_subdirectory(mujoco)

@@ -93,7 +93,7 @@ run(${FELIS} drop --policy paper --json)
 run(${FELIS} eval --policy paper --initial random:4 --json)
 expect_fail("--prior-action: 25" train --prior-action 25 --episodes 1 --out ${WORK}/p)
 # eval --bound: each case gets its physical bound; from upside down the search finds a landing
-# within a few degrees (DESIGN.md section 6 measured 0.3 deg in an independent MuJoCo model).
+# within a few degrees (docs/design.md, "What the physics allows": 0.3 deg in an independent MuJoCo model).
 file(WRITE ${WORK}/upside_down.txt "# psi_deg,theta_deg\n180,0\n")
 execute_process(COMMAND ${FELIS} eval --policy paper --initial ${WORK}/upside_down.txt --bound --json
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
