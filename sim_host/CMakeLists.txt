@@ -25,7 +25,9 @@ add_library(felis_sim STATIC
   src/variation.cpp
   src/evaluation.cpp
   src/bus_model.cpp
-  src/file_read.cpp)
+  src/file_read.cpp
+  src/work_pool.cpp
+  src/result_pack.cpp)
 target_include_directories(felis_sim PUBLIC include)
 target_compile_definitions(felis_sim PRIVATE FELIS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(felis_sim

@@ -4,7 +4,7 @@
 if(FELIS_TARGET STREQUAL "host")
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  foreach(dir firmware sim can hil pil tools)
+  foreach(dir firmware sim can hil pil tools mpi)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
       add_subdirectory(${dir})
     endif()

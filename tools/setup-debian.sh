@@ -10,6 +10,8 @@ packages=(
   # host libraries
   libbullet-dev libeigen3-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # scale-out over processes and machines (mpirun, srun)
+  openmpi-bin libopenmpi-dev
   # test oracles: MuJoCo (its CMake config needs qhull and OpenGL: libOpenGL, libGLX and the
   # GL headers, though felis never draws with it), libfixmath
   libmujoco-dev libqhull-dev libopengl-dev libglx-dev libgl-dev libfixmath-dev valgrind

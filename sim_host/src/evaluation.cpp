@@ -3,9 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <mutex>
-#include <thread>
 
+#include "felis/sim/result_pack.hpp"
 #include "felis/sim/sarsa.hpp"
 
 namespace felis::sim {
@@ -36,27 +35,19 @@ uint64_t CaseSeed(uint64_t seed, size_t case_index) {
 }
 
 std::vector<Flight> FlyCases(const std::vector<PostureDeg>& cases, uint64_t seed,
-                             const Policy& policy, const CaseRobot& robot, int threads,
+                             const Policy& policy, const CaseRobot& robot, WorkPool& pool,
                              const std::function<void()>& on_case_done) {
-  std::vector<Flight> results(cases.size());
-  const size_t workers = static_cast<size_t>(std::max(1, threads));
-  std::mutex mu;
-  auto work = [&](size_t w) {
-    for (size_t i = w; i < cases.size(); i += workers) {
-      const uint64_t case_seed = CaseSeed(seed, i);
-      results[i] = FlyClosedLoop(robot(case_seed),
-                                 {cases[i].psi_deg, cases[i].theta_deg, case_seed}, policy);
-      if (on_case_done) {
-        std::lock_guard<std::mutex> lock(mu);
-        on_case_done();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (size_t w = 1; w < workers; ++w) pool.emplace_back(work, w);
-  work(0);
-  for (auto& t : pool) t.join();
-  return results;
+  return MapTyped<Flight>(
+      pool, cases.size(),
+      [&](size_t i) {
+        const uint64_t case_seed = CaseSeed(seed, i);
+        return FlyClosedLoop(robot(case_seed), {cases[i].psi_deg, cases[i].theta_deg, case_seed},
+                             policy);
+      },
+      [](const Flight& f, Packer* p) { Pack(f, p); }, UnpackFlight,
+      [&](size_t, const std::string&) {
+        if (on_case_done) on_case_done();
+      });
 }
 
 }  // namespace felis::sim

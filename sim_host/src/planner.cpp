@@ -2,12 +2,11 @@
 #include "felis/sim/planner.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <numeric>
-#include <thread>
 
 #include "felis/sim/open_loop.hpp"
+#include "felis/sim/result_pack.hpp"
 
 namespace felis::sim {
 
@@ -18,23 +17,14 @@ double PlanCost(const LandingReport& landing) {
 
 std::vector<LandingReport> EvaluateSequences(const RobotParams& params, const DropSetup& setup,
                                              const std::vector<std::vector<int>>& sequences,
-                                             int threads) {
-  std::vector<LandingReport> out(sequences.size());
-  std::atomic<size_t> next{0};
-  auto work = [&]() {
-    for (size_t i = next++; i < sequences.size(); i = next++) {
-      out[i] = RunOpenLoopDrop(params, setup, sequences[i]);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  return out;
+                                             WorkPool& pool) {
+  return MapTyped<LandingReport>(
+      pool, sequences.size(), [&](size_t i) { return RunOpenLoopDrop(params, setup, sequences[i]); },
+      [](const LandingReport& r, Packer* p) { Pack(r, p); }, UnpackLanding);
 }
 
 PlanResult RefineSequence(const RobotParams& params, const DropSetup& setup, PlanResult start,
-                          int sweeps, int threads, const std::function<void(long)>& on_batch) {
+                          int sweeps, WorkPool& pool, const std::function<void(long)>& on_batch) {
   const int actions = params.ActionCount();
   double best_cost = PlanCost(start.landing);
   for (int sweep = 0; sweep < sweeps && !start.actions.empty(); ++sweep) {
@@ -44,7 +34,7 @@ PlanResult RefineSequence(const RobotParams& params, const DropSetup& setup, Pla
         candidates.push_back(start.actions);
         candidates.back()[k] = a;
       }
-      const std::vector<LandingReport> r = EvaluateSequences(params, setup, candidates, threads);
+      const std::vector<LandingReport> r = EvaluateSequences(params, setup, candidates, pool);
       start.evaluations += static_cast<long>(candidates.size());
       for (int a = 0; a < actions; ++a) {
         if (PlanCost(r[a]) < best_cost) {
@@ -60,7 +50,7 @@ PlanResult RefineSequence(const RobotParams& params, const DropSetup& setup, Pla
 }
 
 PlanResult PlanDrop(const RobotParams& params, const DropSetup& setup, const PlanConfig& cfg,
-                    const std::function<void(long, long)>& progress) {
+                    WorkPool& pool, const std::function<void(long, long)>& progress) {
   const int actions = params.ActionCount();
   // Decisions that can matter: one per policy period of the unactuated fall time.
   const LandingReport still = RunOpenLoopDrop(params, setup, {});
@@ -83,7 +73,7 @@ PlanResult PlanDrop(const RobotParams& params, const DropSetup& setup, const Pla
         candidates.back().push_back(a);
       }
     }
-    const std::vector<LandingReport> r = EvaluateSequences(params, setup, candidates, cfg.threads);
+    const std::vector<LandingReport> r = EvaluateSequences(params, setup, candidates, pool);
     evaluations += static_cast<long>(candidates.size());
     std::vector<size_t> order(candidates.size());
     std::iota(order.begin(), order.end(), 0);
@@ -104,7 +94,7 @@ PlanResult PlanDrop(const RobotParams& params, const DropSetup& setup, const Pla
   // own local optimum; felis eval --bound seeds with the policies compared), best of all wins.
   std::vector<PlanResult> starts_list = {beam_best};
   if (!cfg.seeds.empty()) {
-    const std::vector<LandingReport> r = EvaluateSequences(params, setup, cfg.seeds, cfg.threads);
+    const std::vector<LandingReport> r = EvaluateSequences(params, setup, cfg.seeds, pool);
     evaluations += static_cast<long>(cfg.seeds.size());
     for (size_t i = 0; i < r.size(); ++i) starts_list.push_back({cfg.seeds[i], r[i], 0});
   }
@@ -113,7 +103,7 @@ PlanResult PlanDrop(const RobotParams& params, const DropSetup& setup, const Pla
   best_cost = PlanCost(still);
   for (const PlanResult& s : starts_list) {
     const PlanResult refined =
-        RefineSequence(params, setup, s, cfg.refine_sweeps, cfg.threads, [&](long n) {
+        RefineSequence(params, setup, s, cfg.refine_sweeps, pool, [&](long n) {
           evaluations += n;
           if (progress) progress(evaluations, total);
         });

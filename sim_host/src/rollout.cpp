@@ -2,13 +2,12 @@
 #include "felis/sim/rollout.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 #include "felis/sim/closed_loop.hpp"
+#include "felis/sim/result_pack.hpp"
 #include "felis/sim/symmetry.hpp"
 
 namespace felis::sim {
@@ -165,19 +164,13 @@ RolloutDrop RolloutImprover::FlyDrop(int index) const {
   return SampleDrop(robot, {start.psi_deg, start.theta_deg, seed}, policy_);
 }
 
-void RolloutImprover::RunRound(int count, int threads) {
+void RolloutImprover::RunRound(int count, WorkPool& pool) {
   if (finished()) return;
   const int first = drops_done();
-  const int n = std::min(count, cfg_.drops - first);
-  std::vector<RolloutDrop> results(static_cast<size_t>(std::max(n, 0)));
-  std::atomic<int> next{0};
-  auto work = [&]() {
-    for (int i = next++; i < n; i = next++) results[i] = FlyDrop(first + i);
-  };
-  std::vector<std::thread> pool;
-  for (int w = 1; w < std::min(threads, n); ++w) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  const int n = std::max(0, std::min(count, cfg_.drops - first));
+  std::vector<RolloutDrop> results = MapTyped<RolloutDrop>(
+      pool, static_cast<size_t>(n), [&](size_t i) { return FlyDrop(first + static_cast<int>(i)); },
+      [](const RolloutDrop& d, Packer* p) { Pack(d, p); }, UnpackRolloutDrop);
   for (auto& r : results) drops_.push_back(std::move(r));
   if (drops_done() < cfg_.drops) return;
   ImproveStats st;

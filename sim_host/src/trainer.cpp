@@ -2,9 +2,10 @@
 #include "felis/sim/trainer.hpp"
 
 #include <algorithm>
-#include <thread>
+#include <utility>
 
 #include "felis/sim/closed_loop.hpp"
+#include "felis/sim/result_pack.hpp"
 
 namespace felis::sim {
 namespace {
@@ -61,25 +62,40 @@ EpisodeResult Trainer::RunEpisode(int episode, std::vector<Step>* steps) const {
           EpisodeReward(cfg_.reward, flight.landing, start.theta_deg), flight.landing, epsilon};
 }
 
-void Trainer::RunRound(int threads) {
+void Trainer::RunRound(WorkPool& pool) {
   const int first = episodes_done();
   const int n = std::min(cfg_.batch, cfg_.episodes - first);
   if (n <= 0) return;
-  std::vector<EpisodeResult> results(static_cast<size_t>(n));
-  std::vector<std::vector<Step>> steps(static_cast<size_t>(n));
-  auto work = [&](int worker, int workers) {
-    for (int i = worker; i < n; i += workers) results[i] = RunEpisode(first + i, &steps[i]);
-  };
-  const int workers = std::max(1, std::min(threads, n));
-  std::vector<std::thread> pool;
-  for (int w = 1; w < workers; ++w) pool.emplace_back(work, w, workers);
-  work(0, workers);
-  for (auto& t : pool) t.join();
-  for (int i = 0; i < n; ++i) {  // episode order: independent of the thread count
-    SarsaUpdate(cfg_, steps[i], results[i].reward, &q_, results[i].epsilon);
-    if (mirror_)
-      SarsaUpdate(cfg_, mirror_->Episode(steps[i]), results[i].reward, &q_, results[i].epsilon);
-    history_.push_back(results[i]);
+  using Episode = std::pair<EpisodeResult, std::vector<Step>>;
+  const std::vector<Episode> done = MapTyped<Episode>(
+      pool, static_cast<size_t>(n),
+      [&](size_t i) {
+        Episode e;
+        e.first = RunEpisode(first + static_cast<int>(i), &e.second);
+        return e;
+      },
+      [](const Episode& e, Packer* p) {
+        p->Put(e.first.psi0_deg);
+        p->Put(e.first.theta0_deg);
+        p->Put(e.first.reward);
+        Pack(e.first.landing, p);
+        p->Put(e.first.epsilon);
+        p->PutVector(e.second);
+      },
+      [](Unpacker* u) {
+        Episode e;
+        e.first.psi0_deg = u->Get<double>();
+        e.first.theta0_deg = u->Get<double>();
+        e.first.reward = u->Get<double>();
+        e.first.landing = UnpackLanding(u);
+        e.first.epsilon = u->Get<double>();
+        e.second = u->GetVector<Step>();
+        return e;
+      });
+  for (const auto& [result, steps] : done) {  // episode order: independent of where they ran
+    SarsaUpdate(cfg_, steps, result.reward, &q_, result.epsilon);
+    if (mirror_) SarsaUpdate(cfg_, mirror_->Episode(steps), result.reward, &q_, result.epsilon);
+    history_.push_back(result);
   }
 }
 

@@ -80,27 +80,29 @@ Trainer MakeTrainer(const SarsaConfig& c) {
 }
 
 TEST(Sarsa, SameSeedSameTableWhateverTheThreadCount) {
+  ThreadPool pool1(1), pool2(2);
   Trainer one = MakeTrainer(SmallConfig()), two = MakeTrainer(SmallConfig());
-  while (!one.finished()) one.RunRound(1);
-  while (!two.finished()) two.RunRound(2);
+  while (!one.finished()) one.RunRound(pool1);
+  while (!two.finished()) two.RunRound(pool2);
   EXPECT_EQ(one.q().q, two.q().q);
   EXPECT_EQ(one.ExportTable(), two.ExportTable());
   EXPECT_NE(one.q().q, MakeTrainer(SmallConfig()).q().q);  // it learnt something
   SarsaConfig other = SmallConfig();
   other.seed = 43;
   Trainer three = MakeTrainer(other);
-  while (!three.finished()) three.RunRound(2);
+  while (!three.finished()) three.RunRound(pool2);
   EXPECT_NE(one.q().q, three.q().q);
 }
 
 TEST(Sarsa, ResumeGivesTheUninterruptedResult) {
+  ThreadPool pool1(1), pool2(2);
   Trainer straight = MakeTrainer(SmallConfig());
-  while (!straight.finished()) straight.RunRound(2);
+  while (!straight.finished()) straight.RunRound(pool2);
   Trainer first = MakeTrainer(SmallConfig());
-  first.RunRound(2);  // "interrupted" after one round
+  first.RunRound(pool2);  // "interrupted" after one round
   Trainer resumed = MakeTrainer(SmallConfig());
   resumed.Restore(first.q(), first.history());
-  while (!resumed.finished()) resumed.RunRound(1);
+  while (!resumed.finished()) resumed.RunRound(pool1);
   EXPECT_EQ(straight.q().q, resumed.q().q);
 }
 

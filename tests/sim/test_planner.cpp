@@ -15,10 +15,10 @@ namespace {
 TEST(Planner, GreedySearchRightsTheRobotFromUpsideDown) {
   const RobotParams p = DefaultRobotParams();
   PlanConfig cfg;
+  ThreadPool pool(2);
   cfg.beam = 1;
   cfg.refine_sweeps = 0;
-  cfg.threads = 2;
-  const PlanResult r = PlanDrop(p, {180.0, 0.0, 1}, cfg);
+  const PlanResult r = PlanDrop(p, {180.0, 0.0, 1}, cfg, pool);
   ASSERT_TRUE(r.landing.landed);
   EXPECT_TRUE(r.landing.on_feet);
   EXPECT_LT(r.landing.tilt_deg, 5.0);
@@ -36,15 +36,15 @@ TEST(Planner, ASeedBetterThanTheBeamIsTheResult) {
   const RobotParams p = DefaultRobotParams();
   const DropSetup drop{-61.7, 13.6, 1};
   PlanConfig cfg;
+  ThreadPool pool(2);
   cfg.beam = 1;
   cfg.refine_sweeps = 1;
-  cfg.threads = 2;
-  const PlanResult refined = PlanDrop(p, drop, cfg);
+  const PlanResult refined = PlanDrop(p, drop, cfg, pool);
   cfg.refine_sweeps = 0;
-  const PlanResult greedy = PlanDrop(p, drop, cfg);
+  const PlanResult greedy = PlanDrop(p, drop, cfg, pool);
   ASSERT_LT(PlanCost(refined.landing), PlanCost(greedy.landing));  // the seed is better
   cfg.seeds = {refined.actions};
-  const PlanResult seeded = PlanDrop(p, drop, cfg);
+  const PlanResult seeded = PlanDrop(p, drop, cfg, pool);
   EXPECT_EQ(seeded.actions, refined.actions);
   EXPECT_EQ(seeded.landing.tilt_deg, refined.landing.tilt_deg);
   EXPECT_EQ(seeded.evaluations, greedy.evaluations + 1);
@@ -60,16 +60,16 @@ TEST(Planner, RefinementRunsFromEverySeed) {
   const RobotParams p = RandomizeParams(DefaultRobotParams(), 10.0, case_seed);
   const DropSetup drop{157.58400139070432, 7.205559435675735, case_seed};
   PlanConfig cfg;
+  ThreadPool pool(2);
   cfg.beam = 1;
   cfg.refine_sweeps = 1;
-  cfg.threads = 2;
-  const PlanResult plain = PlanDrop(p, drop, cfg);  // no seeds: refined from the beam's best
+  const PlanResult plain = PlanDrop(p, drop, cfg, pool);  // no seeds: refined from the beam's best
   cfg.seeds = {{21, 3, 10, 18, 4, 2, 15, 6, 14}, {21, 23, 3, 2, 2, 0, 12, 1, 12}};
-  const PlanResult seeded = PlanDrop(p, drop, cfg);
+  const PlanResult seeded = PlanDrop(p, drop, cfg, pool);
   cfg.refine_sweeps = 0;
-  const PlanResult best_start = PlanDrop(p, drop, cfg);
+  const PlanResult best_start = PlanDrop(p, drop, cfg, pool);
   ASSERT_EQ(best_start.actions, cfg.seeds[0]);
-  const PlanResult from_best_start = RefineSequence(p, drop, best_start, 1, 2);
+  const PlanResult from_best_start = RefineSequence(p, drop, best_start, 1, pool);
   EXPECT_LT(plain.landing.tilt_deg, from_best_start.landing.tilt_deg - 2.0);
   EXPECT_EQ(seeded.landing.tilt_deg, plain.landing.tilt_deg);
   EXPECT_EQ(seeded.actions, plain.actions);
@@ -78,8 +78,9 @@ TEST(Planner, RefinementRunsFromEverySeed) {
 TEST(Planner, EvaluationsAreIndependentOfThreads) {
   const RobotParams p = DefaultRobotParams();
   const std::vector<std::vector<int>> seqs = {{24, 20, 0, 4}, {12}, {3, 7, 11}};
-  const auto one = EvaluateSequences(p, {150.0, 5.0, 3}, seqs, 1);
-  const auto two = EvaluateSequences(p, {150.0, 5.0, 3}, seqs, 2);
+  ThreadPool pool1(1), pool2(2);
+  const auto one = EvaluateSequences(p, {150.0, 5.0, 3}, seqs, pool1);
+  const auto two = EvaluateSequences(p, {150.0, 5.0, 3}, seqs, pool2);
   for (size_t i = 0; i < seqs.size(); ++i) EXPECT_EQ(one[i].tilt_deg, two[i].tilt_deg);
 }
 

@@ -102,7 +102,8 @@ TEST(Mirror, TrainerUpdatesTheMirroredEntriesToo) {
     SarsaConfig c = cfg;
     c.mirror = mirror;
     Trainer t(p, c, s, [](uint64_t) { return PostureDeg{120.0, 5.0}; });
-    t.RunRound(1);
+    ThreadPool pool(1);
+    t.RunRound(pool);
     std::set<size_t> out;
     for (size_t i = 0; i < t.q().q.size(); ++i) {
       if (t.q().q[i] != 0.0) out.insert(i);

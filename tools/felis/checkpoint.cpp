@@ -14,11 +14,13 @@
 #include <stdexcept>
 
 #include "felis/fw/qtable.hpp"
+#include "ranks.hpp"
 
 namespace felis::tools {
 
 void EnsureDirectory(const std::string& dir) {
   if (dir.empty()) throw std::runtime_error("an empty directory name");
+  if (!IsLeaderRank()) return;  // under mpirun, rank 0 writes every file
   // Each prefix ending before a '/', then the whole: mkdir -p.
   for (size_t at = dir.find('/', 1);; at = dir.find('/', at + 1)) {
     const std::string part = dir.substr(0, at);
@@ -39,6 +41,9 @@ const char* const kRunFiles[7] = {"checkpoint.json", "q.f64",     "learning.csv"
                                   "improve.json",    "base.qtab", "improve.csv"};
 
 void PrepareNewRunDirectory(const std::string& dir, bool force) {
+  // Under mpirun the leader decides (and fails the run for all); a follower looking later would
+  // see the leader's first checkpoint as a run already there.
+  if (!IsLeaderRank()) return;
   std::string found;
   for (const char* name : kRunFiles) {
     const std::string path = dir + "/" + name;
@@ -75,6 +80,7 @@ void RefuseResumeConflicts(const std::string& dir, const std::vector<ResumeSetti
 }
 
 void WriteFileAtomic(const std::string& path, const std::string& bytes) {
+  if (!IsLeaderRank()) return;  // every rank holds the same bytes; rank 0 writes them
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) throw std::runtime_error(tmp + ": cannot write: " + std::strerror(errno));

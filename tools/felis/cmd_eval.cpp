@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -9,10 +10,13 @@
 #include "felis/sim/planner.hpp"
 #include "felis/sim/sarsa.hpp"
 #include "felis/sim/variation.hpp"
+#include "eval_bound.hpp"
+#include "felis/sim/file_read.hpp"
 #include "initial_conditions.hpp"
 #include "landing_json.hpp"
 #include "policy_load.hpp"
 #include "progress.hpp"
+#include "ranks.hpp"
 #include "run_control.hpp"
 
 namespace felis::tools {
@@ -25,11 +29,12 @@ struct EvalOptions {
   int threads = 0;
   bool json = false;
   bool bound = false;
+  std::string checkpoint;  // --bound's checkpoint file
   std::vector<std::string> bound_seed_policies;  // their actions seed the bound's search too
   // Beam 1 (225 sequences), the policy's own actions, then one refinement sweep (225) from the
   // beam's best and one from each flown sequence: about 680 sequences per case with no
   // --bound-seed.
-  sim::PlanConfig plan{1, 1, 1, {}};
+  sim::PlanConfig plan{1, 1, {}};
 };
 
 sim::RobotParams CaseParams(const sim::RobotParams& p, const EvalOptions& o, uint64_t case_seed) {
@@ -76,11 +81,15 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
   app.add_option("--refine", o->plan.refine_sweeps, "with --bound: refinement sweeps")
       ->capture_default_str()
       ->check(CLI::Range(0, 10));
+  app.add_option("--checkpoint", o->checkpoint,
+                 "with --bound: save each case's bound in FILE as it is found; the same command "
+                 "run again skips the cases FILE holds (a FILE of other settings is refused)");
   app.add_flag("--json", o->json, "print the cases and a summary as JSON");
   return [&common, o]() {
     if (!o->bound_seed_policies.empty() && !o->bound) {
       throw std::runtime_error("--bound-seed needs --bound");
     }
+    if (!o->checkpoint.empty() && !o->bound) throw std::runtime_error("--checkpoint needs --bound");
     const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
     const sim::Policy policy = LoadPolicyFile(o->policy, params);
     std::vector<sim::Policy> seed_policies;  // loaded before any flying: a bad file fails fast
@@ -88,14 +97,15 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
       seed_policies.push_back(LoadPolicyFile(name, params));
     }
     const std::vector<sim::PostureDeg> cases = InitialConditions(o->initial, o->seed);
-    const int threads = ThreadsOrAllCores(o->threads);
+    const auto pool = MakeWorkPool(ThreadsOrAllCores(o->threads));
+    const auto started = std::chrono::steady_clock::now();
     // Every policy flies the same cases in the same robots (same case seeds).
     auto fly = [&](const sim::Policy& p, const std::string& label) {
       Progress progress(label, static_cast<long>(cases.size()));
       long done = 0;
       std::vector<sim::Flight> out = sim::FlyCases(
           cases, o->seed, p, [&](uint64_t case_seed) { return CaseParams(params, *o, case_seed); },
-          threads, [&]() { progress.Update(++done); });
+          *pool, [&]() { progress.Update(++done); });
       progress.Finish();
       return out;
     };
@@ -108,23 +118,24 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
     // sensor noise does not matter to it (open loop).
     std::vector<double> bounds, gaps;
     if (o->bound) {
-      sim::PlanConfig plan = o->plan;
-      plan.threads = threads;
-      Progress bound_progress("bound", static_cast<long>(cases.size()));
+      InstallStopSignals();
+      BoundJob job{cases, {}, {}, {}, o->plan, {}, o->checkpoint};
       for (size_t i = 0; i < cases.size(); ++i) {
-        const uint64_t case_seed = sim::CaseSeed(o->seed, i);  // the robot case i flew
+        job.case_seeds.push_back(sim::CaseSeed(o->seed, i));  // the robot case i flew
+        job.robots.push_back(CaseParams(params, *o, job.case_seeds.back()));
         // What the policy did is a candidate too: the best controller does at least as well.
-        plan.seeds = {ActionsOf(flights[i])};
-        for (const auto& other : seed_flights) plan.seeds.push_back(ActionsOf(other[i]));
-        const sim::PlanResult best =
-            sim::PlanDrop(CaseParams(params, *o, case_seed),
-                          {cases[i].psi_deg, cases[i].theta_deg, case_seed}, plan);
-        bounds.push_back(sim::ScoredTiltDeg(best.landing));
-        gaps.push_back(sim::ScoredTiltDeg(flights[i].landing) - bounds.back());
-        bound_progress.Update(static_cast<long>(i + 1));
+        job.seeds.push_back({ActionsOf(flights[i])});
+        for (const auto& other : seed_flights) job.seeds.back().push_back(ActionsOf(other[i]));
       }
-      bound_progress.Finish();
+      job.fingerprint_extra = sim::ReadWholeFile(common.robot_params_path, "robot file") +
+                              "|noise " + o->noise + "|randomize " +
+                              std::to_string(o->randomize_pct);
+      bounds = SearchBounds(job, *pool);
+      for (size_t i = 0; i < cases.size(); ++i) {
+        gaps.push_back(sim::ScoredTiltDeg(flights[i].landing) - bounds[i]);
+      }
     }
+    ReportBalance(*pool, SecondsSince(started));
     // A case that never landed counts as tilt 180 deg in every summary (sim::ScoredTiltDeg),
     // and in not_landed; its own row shows no tilt.
     std::vector<double> tilts;

@@ -16,6 +16,7 @@
 #include "improve_checkpoint.hpp"
 #include "policy_load.hpp"
 #include "progress.hpp"
+#include "ranks.hpp"
 #include "run_control.hpp"
 
 namespace felis::tools {
@@ -65,6 +66,21 @@ double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The progress line: the drops of the iteration under way, or of the one just finished.
+void ReportImproveProgress(const sim::RolloutImprover& improver, int drops, Progress* progress) {
+  const bool fresh = improver.drops().empty();
+  const auto& recent = fresh ? improver.history() : improver.drops();
+  const size_t from = fresh ? recent.size() - std::min<size_t>(recent.size(), drops) : 0;
+  std::vector<double> tilts;
+  for (size_t i = from; i < recent.size(); ++i) {
+    tilts.push_back(sim::ScoredTiltDeg(recent[i].landing));
+  }
+  progress->Update(improver.total_drops_done(),
+                   "iteration " + std::to_string(improver.iteration() + (fresh ? 0 : 1)) +
+                       ", median tilt " + std::to_string(static_cast<int>(Median(tilts) + 0.5)) +
+                       " deg");
 }
 
 }  // namespace
@@ -161,28 +177,28 @@ Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
     }
     if (o->resume_dir.empty()) PrepareNewRunDirectory(dir, o->force);
     EnsureDirectory(dir);
-    const int threads = ThreadsOrAllCores(o->threads);
+    const auto pool = MakeWorkPool(ThreadsOrAllCores(o->threads));
     InstallStopSignals();
+    auto stop = [&]() {  // the checkpoint of the last whole round: the one under way is dropped
+      SaveImproveCheckpoint(dir, meta, improver);
+      std::fprintf(stderr,
+                   "\ninterrupted at iteration %d, drop %d: checkpoint saved; continue with "
+                   "felis improve --resume %s\n",
+                   improver.iteration() + 1, improver.drops_done(), dir.c_str());
+      ExitInterrupted();
+    };
+    pool->SetStop(StopRequested, stop);
     // At once, so a run stopped in any way before the first interval is resumable too.
     SaveImproveCheckpoint(dir, meta, improver);
     const long total = static_cast<long>(meta.cfg.iterations) * meta.cfg.drops;
     Progress progress("improve", total, improver.total_drops_done());
-    auto last_save = std::chrono::steady_clock::now();
-    while (!improver.finished() && !StopRequested()) {
-      improver.RunRound(threads, threads);  // one drop per thread: a checkpoint every round
-      // The drops of the iteration under way, or of the one just finished.
-      const bool fresh = improver.drops().empty();
-      const auto& recent = fresh ? improver.history() : improver.drops();
-      const size_t from =
-          fresh ? recent.size() - std::min<size_t>(recent.size(), meta.cfg.drops) : 0;
-      std::vector<double> tilts;
-      for (size_t i = from; i < recent.size(); ++i) {
-        tilts.push_back(sim::ScoredTiltDeg(recent[i].landing));
-      }
-      progress.Update(improver.total_drops_done(),
-                      "iteration " + std::to_string(improver.iteration() + (fresh ? 0 : 1)) +
-                          ", median tilt " + std::to_string(static_cast<int>(Median(tilts) + 0.5)) +
-                          " deg");
+    const auto started = std::chrono::steady_clock::now();
+    auto last_save = started;
+    while (!improver.finished()) {
+      if (StopRequested()) stop();
+      // One drop per worker: a checkpoint can follow every round.
+      improver.RunRound(pool->Workers(), *pool);
+      ReportImproveProgress(improver, meta.cfg.drops, &progress);
       if (std::chrono::steady_clock::now() - last_save >
           std::chrono::duration<double>(o->checkpoint_s)) {
         SaveImproveCheckpoint(dir, meta, improver);
@@ -191,13 +207,7 @@ Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
     }
     SaveImproveCheckpoint(dir, meta, improver);
     progress.Finish();
-    if (StopRequested()) {
-      std::fprintf(stderr,
-                   "interrupted at iteration %d, drop %d: checkpoint saved; continue with "
-                   "felis improve --resume %s\n",
-                   improver.iteration() + 1, improver.drops_done(), dir.c_str());
-      return 130;
-    }
+    ReportBalance(*pool, SecondsSince(started));
     const std::vector<uint8_t>& table = improver.table();
     WriteFileAtomic(dir + "/policy.qtab", std::string(table.begin(), table.end()));
     const auto& h = improver.history();

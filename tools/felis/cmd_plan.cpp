@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+#include <chrono>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -7,6 +8,7 @@
 #include "felis/sim/planner.hpp"
 #include "landing_json.hpp"
 #include "progress.hpp"
+#include "ranks.hpp"
 #include "run_control.hpp"
 
 namespace felis::tools {
@@ -15,6 +17,7 @@ Runner AddPlanCommand(CLI::App& app, const CommonOptions& common) {
   struct Options {
     double psi0_deg = 180, theta0_deg = 0;
     sim::PlanConfig cfg;
+    int threads = 0;
     bool json = false;
   };
   auto o = std::make_shared<Options>();
@@ -30,21 +33,23 @@ Runner AddPlanCommand(CLI::App& app, const CommonOptions& common) {
   app.add_option("--refine", o->cfg.refine_sweeps, "coordinate-descent sweeps")
       ->capture_default_str()
       ->check(CLI::Range(0, 10));
-  app.add_option("--threads", o->cfg.threads, "worker threads (default: all cores)")
+  app.add_option("--threads", o->threads, "worker threads (default: all cores)")
       ->check(CLI::Range(1, 256));
   app.add_flag("--json", o->json, "print the result as JSON");
-  o->cfg.threads = 0;
   return [&common, o]() {
     const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
-    sim::PlanConfig cfg = o->cfg;
-    cfg.threads = ThreadsOrAllCores(cfg.threads);
+    const auto pool = MakeWorkPool(ThreadsOrAllCores(o->threads));
+    const auto started = std::chrono::steady_clock::now();
     std::unique_ptr<Progress> progress;  // created once the search knows its size
-    const sim::PlanResult r =
-        sim::PlanDrop(params, {o->psi0_deg, o->theta0_deg, 1}, cfg, [&](long done, long total) {
-          if (!progress) progress = std::make_unique<Progress>("plan", total);
-          progress->Update(done, "sequences flown");
-        });
+    const sim::PlanResult r = sim::PlanDrop(params, {o->psi0_deg, o->theta0_deg, 1}, o->cfg, *pool,
+                                            [&](long done, long total) {
+                                              if (!progress) {
+                                                progress = std::make_unique<Progress>("plan", total);
+                                              }
+                                              progress->Update(done, "sequences flown");
+                                            });
     if (progress) progress->Finish();
+    ReportBalance(*pool, SecondsSince(started));
     nlohmann::json seq = r.actions;
     const nlohmann::json landing = LandingJson(r.landing);  // no tilt when it never landed
     if (o->json) {

@@ -13,6 +13,7 @@
 #include "felis/sim/variation.hpp"
 #include "parse_int.hpp"
 #include "progress.hpp"
+#include "ranks.hpp"
 #include "run_control.hpp"
 
 namespace felis::tools {
@@ -229,7 +230,7 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
     }
     if (!resuming) PrepareNewRunDirectory(dir, o->force);
     EnsureDirectory(dir);
-    const int threads = ThreadsOrAllCores(o->threads);
+    const auto pool = MakeWorkPool(ThreadsOrAllCores(o->threads));
     InstallStopSignals();
     const CheckpointMeta meta{mode, trainer.config(), run_noise, 0};
     auto save = [&]() {
@@ -237,12 +238,23 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
       m.episodes_done = trainer.episodes_done();
       SaveCheckpoint(dir, m, trainer.q(), trainer.history());
     };
+    auto stop = [&]() {  // the checkpoint of the last whole round: the one under way is dropped
+      save();
+      std::fprintf(stderr,
+                   "\ninterrupted at episode %d: checkpoint saved; continue with "
+                   "felis train --mode %s --resume %s\n",
+                   trainer.episodes_done(), mode.c_str(), dir.c_str());
+      ExitInterrupted();
+    };
+    pool->SetStop(StopRequested, stop);
     // At once, so a run stopped in any way before the first interval is resumable too.
     save();
     Progress progress("train", trainer.config().episodes, trainer.episodes_done());
-    auto last_save = std::chrono::steady_clock::now();
-    while (!trainer.finished() && !StopRequested()) {
-      trainer.RunRound(threads);
+    const auto started = std::chrono::steady_clock::now();
+    auto last_save = started;
+    while (!trainer.finished()) {
+      if (StopRequested()) stop();
+      trainer.RunRound(*pool);
       const auto& h = trainer.history();
       double recent = 0;
       const size_t k = std::min<size_t>(h.size(), 100);
@@ -259,13 +271,7 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
     }
     save();
     progress.Finish();
-    if (StopRequested()) {
-      std::fprintf(stderr,
-                   "interrupted at episode %d: checkpoint saved; continue with "
-                   "felis train --mode %s --resume %s\n",
-                   trainer.episodes_done(), mode.c_str(), dir.c_str());
-      return 130;
-    }
+    ReportBalance(*pool, SecondsSince(started));
     const std::vector<uint8_t> table = trainer.ExportTable();
     WriteFileAtomic(dir + "/policy.qtab", std::string(table.begin(), table.end()));
     std::printf("trained %d episodes -> %s/policy.qtab (%zu bytes), %s/learning.csv\n",

@@ -144,13 +144,13 @@ json GridJson() {
 
 json BuildGridJson(const sim::RobotParams& params, const sim::Policy& policy,
                    const std::string& name, int threads) {
+  sim::ThreadPool pool(threads);
   const std::vector<sim::PostureDeg> cases = sim::TableTwoGrid();
   Progress progress("Table II, " + name, static_cast<long>(cases.size()));
   long done = 0;
   // Seed 1 and the nominal robot: the same cases `felis eval --initial grid` flies.
   const std::vector<sim::Flight> results = sim::FlyCases(
-      cases, 1, policy, [&](uint64_t) { return params; }, threads,
-      [&]() { progress.Update(++done); });
+      cases, 1, policy, [&](uint64_t) { return params; }, pool, [&]() { progress.Update(++done); });
   progress.Finish();
   json out = {{"name", name}, {"available", true}, {"origin", policy.origin}};
   int on_feet = 0;

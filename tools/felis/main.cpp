@@ -7,8 +7,11 @@
 #include "cli_checks.hpp"
 #include "commands.hpp"
 #include "felis/sim/robot_params.hpp"
+#include "ranks.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int RunFelis(int argc, char** argv) {
   CLI::App app{
       "felis: a cat-inspired robot that rights itself in free fall (Bullet plant, "
       "fixed-point firmware, Sarsa)"};
@@ -56,11 +59,26 @@ int main(int argc, char** argv) {
   }
   try {
     for (auto& [sub, run] : runners) {
-      if (sub->parsed()) return run();
+      if (!sub->parsed()) continue;
+      // These spread their work over mpirun's ranks; the others run as one process.
+      const std::string name = sub->get_name();
+      if (name != "train" && name != "improve" && name != "eval" && name != "plan") {
+        felis::tools::RequireSingleRank(name);
+      }
+      return run();
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "felis: error: %s\n", e.what());
+    felis::tools::ReportError(e.what());
     return 1;
   }
   return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  felis::tools::StartRanks(&argc, &argv);  // under mpirun/srun: one of its ranks
+  const int status = RunFelis(argc, argv);
+  felis::tools::FinishRanks(status);
+  return status;
 }

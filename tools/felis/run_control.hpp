@@ -3,6 +3,8 @@
 // stop at the next round so it can save a checkpoint, and the default thread count.
 #pragma once
 
+#include <chrono>
+
 namespace felis::tools {
 
 // Installs SIGINT and SIGTERM handlers that only set the flag StopRequested() reads.
@@ -11,5 +13,8 @@ bool StopRequested();
 
 // `requested` if > 0, else every core (at least 1).
 int ThreadsOrAllCores(int requested);
+
+// Wall-clock seconds since `start` (steady clock).
+double SecondsSince(std::chrono::steady_clock::time_point start);
 
 }  // namespace felis::tools

@@ -19,7 +19,8 @@ void TrainEpisodes(benchmark::State& state, bool extended) {
   if (extended) start = [](uint64_t seed) { return RandomOrientation(seed); };
   Trainer trainer(DefaultRobotParams(), cfg,
                   extended ? ExtendedStateSpace() : fw::PaperStateSpace(), start);
-  for (auto _ : state) trainer.RunRound(threads);
+  ThreadPool pool(threads);
+  for (auto _ : state) trainer.RunRound(pool);
   state.counters["episodes/s"] = benchmark::Counter(
       static_cast<double>(state.iterations() * cfg.batch), benchmark::Counter::kIsRate);
 }

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Flying a policy from many initial conditions (felis eval, the demo's Table II): the firmware
-// controller in the plant, one case per worker at a time, results in case order.
+// controller in the plant, one case per job of a WorkPool, results in case order.
 #pragma once
 
 #include <functional>
@@ -8,6 +8,7 @@
 
 #include "felis/sim/closed_loop.hpp"
 #include "felis/sim/posture.hpp"
+#include "felis/sim/work_pool.hpp"
 
 namespace felis::sim {
 
@@ -32,10 +33,10 @@ double ScoredTiltDeg(const LandingReport& landing);
 // The q-quantile (0..1) of v, linear between order statistics; 0 for an empty v.
 double Percentile(std::vector<double> v, double q);
 
-// Case i flies with seed CaseSeed(seed, i) on `threads` threads; on_case_done runs
-// serialized after each case (progress).
+// Case i flies with seed CaseSeed(seed, i) on the pool; on_case_done runs on the calling
+// thread after each case (progress).
 std::vector<Flight> FlyCases(const std::vector<PostureDeg>& cases, uint64_t seed,
-                             const Policy& policy, const CaseRobot& robot, int threads,
+                             const Policy& policy, const CaseRobot& robot, WorkPool& pool,
                              const std::function<void()>& on_case_done = {});
 
 }  // namespace felis::sim

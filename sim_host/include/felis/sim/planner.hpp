@@ -10,13 +10,13 @@
 #include <vector>
 
 #include "felis/sim/plant.hpp"
+#include "felis/sim/work_pool.hpp"
 
 namespace felis::sim {
 
 struct PlanConfig {
   int beam = 6;           // prefixes kept per period
   int refine_sweeps = 1;  // coordinate-descent passes over the best sequence
-  int threads = 1;
   // Sequences flown besides the beam's (felis eval --bound gives what the policies did, so the
   // bound never ends above a landing a policy showed possible). The refinement runs from the
   // beam's best and from each seed, and the best of all is the result.
@@ -32,19 +32,20 @@ struct PlanResult {
 // Lower is better: the tilt, with a penalty for not landing on a foot first.
 double PlanCost(const LandingReport& landing);
 
-// Flies every sequence (open loop, host PD) on `threads` threads; results in input order.
+// Flies every sequence (open loop, host PD) on the pool; results in input order.
 std::vector<LandingReport> EvaluateSequences(const RobotParams& params, const DropSetup& setup,
                                              const std::vector<std::vector<int>>& sequences,
-                                             int threads);
+                                             WorkPool& pool);
 
 // Coordinate descent from `start` (its actions and their landing): each sweep tries all actions
 // at each period in turn and keeps any improvement. evaluations grows by what it flew;
 // on_batch(n) after each batch of n flights.
 PlanResult RefineSequence(const RobotParams& params, const DropSetup& setup, PlanResult start,
-                          int sweeps, int threads, const std::function<void(long)>& on_batch = {});
+                          int sweeps, WorkPool& pool,
+                          const std::function<void(long)>& on_batch = {});
 
 // progress(done, total) is called from the calling thread after each batch.
 PlanResult PlanDrop(const RobotParams& params, const DropSetup& setup, const PlanConfig& cfg,
-                    const std::function<void(long, long)>& progress = {});
+                    WorkPool& pool, const std::function<void(long, long)>& progress = {});
 
 }  // namespace felis::sim

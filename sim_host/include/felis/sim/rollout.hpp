@@ -72,9 +72,9 @@ class RolloutImprover {
   // finished iterations' drops (landings) and stats.
   void Restore(int iteration, std::vector<uint8_t> policy_bytes, std::vector<RolloutDrop> drops,
                std::vector<RolloutDrop> history, std::vector<ImproveStats> stats);
-  // Flies the next `count` drops of the iteration on `threads` threads (results do not depend
-  // on the thread count); when the iteration is complete, improves the table and starts the next.
-  void RunRound(int count, int threads);
+  // Flies the next `count` drops of the iteration on the pool (results do not depend on it or on
+  // `count`); when the iteration is complete, improves the table and starts the next.
+  void RunRound(int count, WorkPool& pool);
 
   bool finished() const { return iteration_ >= cfg_.iterations; }
   int iteration() const { return iteration_; }

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Sarsa training driver: rounds of episodes flown by the firmware controller in the plant, on
-// as many threads as asked, with results independent of the thread count (sarsa.hpp).
+// a WorkPool (threads, processes), with results independent of the pool (sarsa.hpp).
 #pragma once
 
 #include <functional>
@@ -10,6 +10,7 @@
 #include "felis/sim/policy_file.hpp"
 #include "felis/sim/sarsa.hpp"
 #include "felis/sim/symmetry.hpp"
+#include "felis/sim/work_pool.hpp"
 
 namespace felis::sim {
 
@@ -25,8 +26,9 @@ class Trainer {
 
   // Continues from a checkpoint: the table and the episodes already done.
   void Restore(QFunction q, std::vector<EpisodeResult> history);
-  // Runs the next round (cfg.batch episodes, fewer at the end) on `threads` threads.
-  void RunRound(int threads);
+  // Runs the next round (cfg.batch episodes, fewer at the end) on the pool; the updates follow
+  // in episode order, so the result does not depend on the pool.
+  void RunRound(WorkPool& pool);
   bool finished() const { return episodes_done() >= cfg_.episodes; }
   int episodes_done() const { return static_cast<int>(history_.size()); }
 
