@@ -19,7 +19,8 @@ std::vector<LandingReport> EvaluateSequences(const RobotParams& params, const Dr
                                              const std::vector<std::vector<int>>& sequences,
                                              WorkPool& pool) {
   return MapTyped<LandingReport>(
-      pool, sequences.size(), [&](size_t i) { return RunOpenLoopDrop(params, setup, sequences[i]); },
+      pool, sequences.size(),
+      [&](size_t i) { return RunOpenLoopDrop(params, setup, sequences[i]); },
       [](const LandingReport& r, Packer* p) { Pack(r, p); }, UnpackLanding);
 }
 

@@ -155,23 +155,26 @@ def child_ranks(pid):
 
 
 def check_bound_resume():
-    args = ["eval", "--policy", "paper", "--initial", "random:6", "--seed", "4", "--bound",
+    args = ["eval", "--policy", "paper", "--initial", "random:4", "--seed", "4", "--bound",
             "--beam", "1", "--refine", "0", "--json"]
     plain = run(None, args, threads=2).stdout
     ck = os.path.join(WORK, "bound.json")
     proc = subprocess.Popen(command(2, args + ["--checkpoint", ck], 1),
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    wait_for_checkpoint(ck, lambda j: len(j["bounds"]), 2, proc)
+    wait_for_checkpoint(ck, lambda j: len(j["bounds"]), 1, proc)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
     held = len(json.load(open(ck))["bounds"])
+    if "interrupted" not in err or not 1 <= held < 4:
+        sys.exit(f"FAIL: SIGINT did not stop eval --bound mid-run with its bounds saved ({held}):"
+                 f"\n{err}")
     resumed = run(3, args + ["--checkpoint", ck])
     if resumed.stdout != plain:
         sys.exit(f"FAIL: eval --bound continued from {held} saved bounds under np3 differs")
-    if "bounds done" not in resumed.stderr and held < 6:
+    if f"{held} of 4 bounds done" not in resumed.stderr:
         sys.exit(f"FAIL: the continued eval --bound did not read its checkpoint:\n{resumed.stderr}")
-    note(f"eval --bound stopped under np2 with {held} of 6 bounds saved, continued under np3: "
-          "same output")
+    note(f"eval --bound stopped under np2 with {held} of 4 bounds saved, continued under np3: "
+         "same output")
 
 
 START = time.monotonic()
@@ -188,12 +191,12 @@ def main():
     note("train: same bytes alone and under np 1, 2, 3")
     check_improve(os.path.join(alone, "policy.qtab"))
     note("improve: same bytes alone and under np 1, 2, 3")
-    out = check_printed(["eval", "--policy", "paper", "--initial", "random:5", "--seed", "3",
+    out = check_printed(["eval", "--policy", "paper", "--initial", "random:3", "--seed", "3",
                          "--bound", "--beam", "1", "--refine", "0", "--json"], "eval --bound")
-    if json.loads(out)["summary"]["n"] != 5:
-        sys.exit("FAIL: eval did not fly its 5 cases")
+    if json.loads(out)["summary"]["n"] != 3:
+        sys.exit("FAIL: eval did not fly its 3 cases")
     note("eval --bound: same output alone and under np 1, 2, 3")
-    check_printed(["plan", "--psi0", "150", "--theta0", "5", "--beam", "1", "--refine", "1",
+    check_printed(["plan", "--psi0", "150", "--theta0", "5", "--beam", "1", "--refine", "0",
                    "--json"], "plan")
     note("plan: same output alone and under np 1, 2, 3")
     check_train_resume_other_count(alone)

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The physical bound: the planner finds an open-loop sequence that rights the robot from
-// upside down (docs/design.md, "What the physics allows": righting from 180 deg is possible at 1 m, g/4), and cannot
-// right a robot whose unactuated drop is already a landing on its feet any worse.
+// upside down (docs/design.md, "What the physics allows": righting from 180 deg is possible at 1 m,
+// g/4), and cannot right a robot whose unactuated drop is already a landing on its feet any worse.
 #include <gtest/gtest.h>
 
 #include "felis/sim/evaluation.hpp"

@@ -78,8 +78,8 @@ TEST(WorkPool, AStopRequestedWhileWaitingRunsTheHandler) {
 
 TEST(ResultPack, AFlightReadsBackBitForBit) {
   Flight f;
-  f.landing = {true, false, 0.612, -3.25, 1e-300, std::nextafter(7.0, 8.0), "rear_shin_l",
-               2.5e-9, 0.0123};
+  f.landing = {true,          false,  0.612, -3.25, 1e-300, std::nextafter(7.0, 8.0),
+               "rear_shin_l", 2.5e-9, 0.0123};
   f.decisions = {{0.1, 77, 3}, {0.15, 1023, 24}};
   f.final_phase = fw::Phase::kLanded;
   f.released = true;

@@ -3,12 +3,13 @@
 // loopback, headless Chromium (Debian's, driven by playwright-core) opens it, and the page is
 // checked as a person would see it: no console errors, the 3D view draws the robots' colours,
 // moving the scrubber changes the drawn frame, every plot shows every series' own colour
-// inside its plot area, Table II has its 21 rows, and the landing shown equals what
+// inside its plot area, Table II has its 21 rows, the maps over every drop orientation show the
+// committed sphere.json's cases, and the landing shown equals what
 // `felis drop --policy paper --noise off --json` reports. Screenshots go to the output directory.
 //
 // node report_browser_test.mjs --felis BIN --out DIR --report-dir tools/report --policies DIR
 import { spawn, execFileSync } from 'node:child_process';
-import { mkdtempSync, mkdirSync, existsSync, rmSync } from 'node:fs';
+import { mkdtempSync, mkdirSync, existsSync, readFileSync, rmSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
@@ -210,8 +211,31 @@ try {
   check(card.text.includes(`psi ${fmt2(expected.psi_deg)}°`) && card.text.includes(`theta ${fmt2(expected.theta_deg)}°`),
         'landing text shows those angles', card.text);
 
+  // The landings over every drop orientation: as many cells per map as the committed file has
+  // cases, each map painted in the tilt ramp's colours (not blank).
+  const sphereFile = path.join(args.policies, 'sphere.json');
+  const sphere = await page.evaluate(() => {
+    const maps = [...document.querySelectorAll('canvas.sphere-map')];
+    const coloured = maps.map((c) => {
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - d[i + 1]) > 40) ++n;  // not grey
+      return n;
+    });
+    return { ...window.felisReport.sphere, maps: maps.length, coloured };
+  });
+  if (existsSync(sphereFile)) {
+    const want = JSON.parse(readFileSync(sphereFile, 'utf8')).cases.length;
+    check(sphere.available && sphere.cases === want && sphere.drawn === 3 * want && sphere.maps === 3,
+          `the sphere maps show each of the ${want} committed drops, three times`, JSON.stringify(sphere));
+    check(sphere.coloured.every((n) => n > 1000), 'each sphere map is painted', JSON.stringify(sphere.coloured));
+  } else {
+    check(!sphere.available && sphere.maps === 0, 'no sphere maps without config/policies/sphere.json',
+          JSON.stringify(sphere));
+  }
+
   await page.screenshot({ path: path.join(args.out, 'report-full.png'), fullPage: true });
-  for (const id of ['fig7-section', 'table-section', 'learning-section', 'map-section']) {
+  for (const id of ['fig7-section', 'table-section', 'learning-section', 'sphere-section', 'map-section']) {
     await page.locator(`#${id}`).screenshot({ path: path.join(args.out, `${id}.png`) });
   }
   check(errors.length === 0, 'no console errors', errors.join(' | '));

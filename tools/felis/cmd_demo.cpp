@@ -125,7 +125,7 @@ ReportSources LoadReportSources() {
   s.html = ReadFile(dir + "/report.html", "the page template");
   s.css = ReadFile(dir + "/report.css", "the page style");
   // One module script: the helpers first, then the page (they share its scope).
-  for (const char* part : {"plot.js", "scene.js", "maps.js", "report.js"}) {
+  for (const char* part : {"plot.js", "scene.js", "maps.js", "sphere.js", "report.js"}) {
     s.js += ReadFile(dir + "/" + part, "the page script") + "\n";
   }
   const char* npm_hint = "run `npm ci` in tools/report (tools/setup-debian.sh does)";
@@ -245,6 +245,7 @@ int RunDemo(const CommonOptions& common, const DemoOptions& o) {
   }
   data["table"]["grid"] = GridJson();
   data["table"]["bounds"] = LoadBoundsJson(DirName(sim::PolicyPath("paper")) + "/bounds.json");
+  data["sphere"] = LoadSphereJson(DirName(sim::PolicyPath("paper")) + "/sphere.json");
 
   ShortenPaths(&data, DirName(DirName(FELIS_REPORT_DIR)) + "/");
 

@@ -6,12 +6,12 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "eval_bound.hpp"
 #include "felis/sim/evaluation.hpp"
+#include "felis/sim/file_read.hpp"
 #include "felis/sim/planner.hpp"
 #include "felis/sim/sarsa.hpp"
 #include "felis/sim/variation.hpp"
-#include "eval_bound.hpp"
-#include "felis/sim/file_read.hpp"
 #include "initial_conditions.hpp"
 #include "landing_json.hpp"
 #include "policy_load.hpp"
@@ -29,7 +29,7 @@ struct EvalOptions {
   int threads = 0;
   bool json = false;
   bool bound = false;
-  std::string checkpoint;  // --bound's checkpoint file
+  std::string checkpoint;                        // --bound's checkpoint file
   std::vector<std::string> bound_seed_policies;  // their actions seed the bound's search too
   // Beam 1 (225 sequences), the policy's own actions, then one refinement sweep (225) from the
   // beam's best and one from each flown sequence: about 680 sequences per case with no
@@ -54,8 +54,9 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
   auto o = std::make_shared<EvalOptions>();
   app.add_option("--policy", o->policy, "paper, extended or a policy file")->capture_default_str();
   app.add_option("--initial", o->initial,
-                 "FILE (psi_deg,theta_deg per line), grid, random:N or "
-                 "sphere:N")
+                 "FILE (psi_deg,theta_deg per line), grid, random:N, sphere:N or "
+                 "rollgrid:STEP (roll 0..180 x pitch -90..90 deg by STEP: every drop "
+                 "orientation, the negative rolls being mirror images)")
       ->capture_default_str();
   app.add_option("--seed", o->seed, "seed of the initial conditions and sensor noise")
       ->capture_default_str();

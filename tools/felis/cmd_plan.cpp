@@ -41,13 +41,13 @@ Runner AddPlanCommand(CLI::App& app, const CommonOptions& common) {
     const auto pool = MakeWorkPool(ThreadsOrAllCores(o->threads));
     const auto started = std::chrono::steady_clock::now();
     std::unique_ptr<Progress> progress;  // created once the search knows its size
-    const sim::PlanResult r = sim::PlanDrop(params, {o->psi0_deg, o->theta0_deg, 1}, o->cfg, *pool,
-                                            [&](long done, long total) {
-                                              if (!progress) {
-                                                progress = std::make_unique<Progress>("plan", total);
-                                              }
-                                              progress->Update(done, "sequences flown");
-                                            });
+    const sim::PlanResult r = sim::PlanDrop(
+        params, {o->psi0_deg, o->theta0_deg, 1}, o->cfg, *pool, [&](long done, long total) {
+          if (!progress) {
+            progress = std::make_unique<Progress>("plan", total);
+          }
+          progress->Update(done, "sequences flown");
+        });
     if (progress) progress->Finish();
     ReportBalance(*pool, SecondsSince(started));
     nlohmann::json seq = r.actions;

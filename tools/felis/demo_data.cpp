@@ -183,6 +183,28 @@ json LoadBoundsJson(const std::string& path) {
   return {{"available", true}, {"origin", path}, {"cases", cases}};
 }
 
+json LoadSphereJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return {{"available", false}, {"reason", path + " not found"}};
+  json doc = json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (doc.is_discarded() || !doc.contains("cases") || !doc["cases"].is_array()) {
+    return {{"available", false}, {"reason", path + ": not felis eval --bound --json output"}};
+  }
+  json cases = json::array();
+  for (const json& c : doc["cases"]) {
+    if (!c.contains("bound_tilt_deg")) {
+      return {{"available", false}, {"reason", path + ": a case without bound_tilt_deg"}};
+    }
+    cases.push_back({{"psi0_deg", c["psi0_deg"]},
+                     {"theta0_deg", c["theta0_deg"]},
+                     {"tilt_deg", c["tilt_deg"]},
+                     {"landed", c["landed"]},
+                     {"on_feet", c["on_feet"]},
+                     {"bound_tilt_deg", c["bound_tilt_deg"]}});
+  }
+  return {{"available", true}, {"origin", path}, {"cases", cases}};
+}
+
 json LoadLearningJson(const std::string& csv_path, const std::string& name) {
   std::ifstream in(csv_path);
   if (!in) return {{"name", name}, {"available", false}, {"reason", csv_path + " not found"}};

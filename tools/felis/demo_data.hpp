@@ -42,6 +42,10 @@ nlohmann::json GridJson();
 nlohmann::json BuildGridJson(const sim::RobotParams& params, const sim::Policy& policy,
                              const std::string& name, int threads);
 
+// config/policies/sphere.json when present (felis eval --bound --json over rollgrid:STEP):
+// {"available", "origin", "cases": [{psi0_deg, theta0_deg, tilt_deg, landed, on_feet,
+// bound_tilt_deg}]}, or {"available": false, "reason"}.
+nlohmann::json LoadSphereJson(const std::string& path);
 // config/policies/bounds.json when present ({"cases": [{"psi0_deg", "theta0_deg",
 // "bound_tilt_deg"}...]}), else {"available": false}.
 nlohmann::json LoadBoundsJson(const std::string& path);
@@ -51,8 +55,9 @@ nlohmann::json LoadBoundsJson(const std::string& path);
 nlohmann::json LoadLearningJson(const std::string& csv_path, const std::string& name);
 
 // The 32 x 32 map over psi x theta (bin centres over [-180, 180) deg) of the greedy action
-// and its value (Q raw * scale), and whether the row is flat (all actions equal: never learned). Dimensions other than psi and theta (extended tables) are
-// read at 0: joints neutral, body at rest.
+// and its value (Q raw * scale), and whether the row is flat (all actions equal: never learned).
+// Dimensions other than psi and theta (extended tables) are read at 0: joints neutral, body at
+// rest.
 nlohmann::json BuildPolicyMapJson(const sim::Policy& policy, const std::string& name);
 
 }  // namespace felis::tools

@@ -98,8 +98,10 @@ std::vector<double> SearchBounds(const BoundJob& job, sim::WorkPool& pool) {
   pool.SetStop(StopRequested, [&]() {
     if (saving) {
       SaveBounds(job.checkpoint_path, fp, n, done);
-      std::fprintf(stderr, "\ninterrupted: %zu of %zu bounds saved in %s; the same command "
-                   "continues\n", done.size(), n, job.checkpoint_path.c_str());
+      std::fprintf(stderr,
+                   "\ninterrupted: %zu of %zu bounds saved in %s; the same command "
+                   "continues\n",
+                   done.size(), n, job.checkpoint_path.c_str());
     }
     ExitInterrupted();
   });
@@ -111,11 +113,12 @@ std::vector<double> SearchBounds(const BoundJob& job, sim::WorkPool& pool) {
         plan.seeds = job.seeds[i];
         sim::ThreadPool serial(1);  // parallel over cases, not within one
         const sim::PlanResult best = sim::PlanDrop(
-            job.robots[i], {job.cases[i].psi_deg, job.cases[i].theta_deg, job.case_seeds[i]},
-            plan, serial);
+            job.robots[i], {job.cases[i].psi_deg, job.cases[i].theta_deg, job.case_seeds[i]}, plan,
+            serial);
         return sim::ScoredTiltDeg(best.landing);
       },
-      [](double v, sim::Packer* p) { p->Put(v); }, [](sim::Unpacker* u) { return u->Get<double>(); },
+      [](double v, sim::Packer* p) { p->Put(v); },
+      [](sim::Unpacker* u) { return u->Get<double>(); },
       [&](size_t k, const std::string& bytes) {
         sim::Unpacker u(bytes);
         done[todo[k]] = u.Get<double>();

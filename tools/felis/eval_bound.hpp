@@ -21,10 +21,10 @@ namespace felis::tools {
 
 struct BoundJob {
   std::vector<sim::PostureDeg> cases;
-  std::vector<sim::RobotParams> robots;            // case i's robot (randomized as it flew)
+  std::vector<sim::RobotParams> robots;              // case i's robot (randomized as it flew)
   std::vector<std::vector<std::vector<int>>> seeds;  // case i: the action sequences flown there
   std::vector<uint64_t> case_seeds;
-  sim::PlanConfig plan;  // beam and refine (its seeds are set per case)
+  sim::PlanConfig plan;           // beam and refine (its seeds are set per case)
   std::string fingerprint_extra;  // what else the bounds depend on (robot file, options)
   std::string checkpoint_path;    // empty: none
 };

@@ -44,13 +44,24 @@ std::vector<sim::PostureDeg> InitialConditions(const std::string& spec, uint64_t
       const double theta = cos_psi != 0 ? std::atan2(-x / cos_psi, z / cos_psi) : 0.0;
       out.push_back({psi * 180.0 / M_PI, theta * 180.0 / M_PI});
     }
+  } else if (spec.rfind("rollgrid:", 0) == 0) {
+    const long step = count("rollgrid:");
+    if (step > 90 || 180 % step != 0) {
+      throw std::invalid_argument("--initial " + spec + ": STEP must divide 180 (e.g. 15)");
+    }
+    // Left-right symmetry: a roll of -psi is the mirror image of +psi, so 0..180 covers all.
+    for (long psi = 0; psi <= 180; psi += step) {
+      for (long theta = -90; theta <= 90; theta += step) {
+        out.push_back({static_cast<double>(psi), static_cast<double>(theta)});
+      }
+    }
   } else {
     std::string text;
     try {
       text = sim::ReadWholeFile(spec, "initial conditions");
     } catch (const std::runtime_error& e) {
-      throw std::invalid_argument(std::string("--initial: not grid, random:N, sphere:N or a "
-                                              "readable file: ") +
+      throw std::invalid_argument(std::string("--initial: not grid, random:N, sphere:N, "
+                                              "rollgrid:STEP or a readable file: ") +
                                   e.what());
     }
     std::istringstream in(text);

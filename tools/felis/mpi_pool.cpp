@@ -113,7 +113,6 @@ std::vector<JobOutcome> MpiPool::BroadcastOutcomes(std::vector<JobOutcome> outco
   return outcomes;
 }
 
-
 void MpiPool::StartThreads(Local* l, const Job& job, std::vector<std::thread>* pool) {
   for (int t = 0; t < threads_; ++t) {
     pool->emplace_back([this, l, &job]() {
@@ -172,8 +171,8 @@ std::vector<JobOutcome> MpiPool::Lead(size_t n, const Job& job, const OnDone& on
         while (static_cast<int>(give.size()) < want && next < n) give.push_back(next++);
       }
       if (give.empty()) --asking;
-      MPI_Send(give.data(), static_cast<int>(give.size()), MPI_INT64_T, st.MPI_SOURCE,
-               kTagAssign, MPI_COMM_WORLD);
+      MPI_Send(give.data(), static_cast<int>(give.size()), MPI_INT64_T, st.MPI_SOURCE, kTagAssign,
+               MPI_COMM_WORLD);
     }
     MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &flag, &st);
     if (flag) {

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The report page: landing cards, Fig. 7 plots, Table II, learning curves and policy maps
+// The report page: landing cards, Fig. 7 plots, Table II, learning curves, the landings over
+// every drop orientation (sphere.js) and policy maps
 // from window.FELIS_DATA (written by `felis demo`), and the 3D replay (scene.js). Loaded after
 // plot.js and scene.js in the same module. window.felisReport is what the browser test reads.
 
@@ -236,6 +237,7 @@ function main() {
   const fig7 = renderFig7();
   renderTable();
   renderLearning();
+  renderSphere(D, $('sphere-maps'), $('sphere-summary'), $('sphere-tip'));
   renderPolicyMaps(D, $('maps'), $('map-tip'));
   return fig7;
 }
