@@ -65,7 +65,9 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--randomize", o->randomize_pct, "randomize masses and servo figures by +-PCT %")
       ->check(CLI::Range(0.0, 50.0));
-  app.add_option("--threads", o->threads, "worker threads (default: all cores)")
+  app.add_option("--threads", o->threads,
+                 "worker threads (per MPI rank under mpirun; default: all cores); the result "
+                 "does not depend on it")
       ->check(CLI::Range(1, 256));
   app.add_flag("--bound", o->bound,
                "also search each case's physical bound (felis plan in the case's robot) and "

@@ -116,7 +116,8 @@ Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
       ->capture_default_str()
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--threads", o->threads,
-                 "worker threads (default: all cores); the result does not depend on it")
+                 "worker threads (per MPI rank under mpirun; default: all cores); the result "
+                 "does not depend on it")
       ->check(CLI::Range(1, 256));
   CLI::Option* out = app.add_option("--out", o->out_dir,
                                     "output directory: policy.qtab, improve.csv, checkpoint; "
@@ -179,7 +180,7 @@ Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
     EnsureDirectory(dir);
     const auto pool = MakeWorkPool(ThreadsOrAllCores(o->threads));
     InstallStopSignals();
-    auto stop = [&]() {  // the checkpoint of the last whole round: the one under way is dropped
+    auto stop = [&]() {  // the checkpoint of the last whole round
       SaveImproveCheckpoint(dir, meta, improver);
       std::fprintf(stderr,
                    "\ninterrupted at iteration %d, drop %d: checkpoint saved; continue with "
@@ -187,7 +188,7 @@ Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
                    improver.iteration() + 1, improver.drops_done(), dir.c_str());
       ExitInterrupted();
     };
-    pool->SetStop(StopRequested, stop);
+    if (UnderMpi()) pool->SetStop(StopRequested, stop);  // as felis train: at once under mpirun
     // At once, so a run stopped in any way before the first interval is resumable too.
     SaveImproveCheckpoint(dir, meta, improver);
     const long total = static_cast<long>(meta.cfg.iterations) * meta.cfg.drops;

@@ -33,7 +33,9 @@ Runner AddPlanCommand(CLI::App& app, const CommonOptions& common) {
   app.add_option("--refine", o->cfg.refine_sweeps, "coordinate-descent sweeps")
       ->capture_default_str()
       ->check(CLI::Range(0, 10));
-  app.add_option("--threads", o->threads, "worker threads (default: all cores)")
+  app.add_option("--threads", o->threads,
+                 "worker threads (per MPI rank under mpirun; default: all cores); the result "
+                 "does not depend on it")
       ->check(CLI::Range(1, 256));
   app.add_flag("--json", o->json, "print the result as JSON");
   return [&common, o]() {

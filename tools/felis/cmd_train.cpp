@@ -113,7 +113,7 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
       ->check(CLI::Range(1, 10000000));
   app.add_option("--seed", o->seed, "training seed")->capture_default_str();
   app.add_option("--threads", o->threads,
-                 "worker threads (default: all cores); the result "
+                 "worker threads (per MPI rank under mpirun; default: all cores); the result "
                  "does not depend on it")
       ->check(CLI::Range(1, 256));
   CLI::Option* out =
@@ -238,7 +238,7 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
       m.episodes_done = trainer.episodes_done();
       SaveCheckpoint(dir, m, trainer.q(), trainer.history());
     };
-    auto stop = [&]() {  // the checkpoint of the last whole round: the one under way is dropped
+    auto stop = [&]() {  // the checkpoint of the last whole round
       save();
       std::fprintf(stderr,
                    "\ninterrupted at episode %d: checkpoint saved; continue with "
@@ -246,7 +246,9 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
                    trainer.episodes_done(), mode.c_str(), dir.c_str());
       ExitInterrupted();
     };
-    pool->SetStop(StopRequested, stop);
+    // Alone, a stop lets the round under way finish (seconds) and saves it; under mpirun, which
+    // kills the ranks 1 s after forwarding the signal, the round is dropped and saving is at once.
+    if (UnderMpi()) pool->SetStop(StopRequested, stop);
     // At once, so a run stopped in any way before the first interval is resumable too.
     save();
     Progress progress("train", trainer.config().episodes, trainer.episodes_done());

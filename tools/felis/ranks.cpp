@@ -65,6 +65,9 @@ void FinishRanks(int status) {
   g_mpi = false;
 }
 
+bool UnderMpi() {
+  return g_mpi;
+}
 int RankIndex() {
   return g_rank;
 }

@@ -24,6 +24,9 @@ void StartRanks(int* argc, char*** argv);
 // (MPI_Abort with `status`): its partners would otherwise wait for it for ever.
 void FinishRanks(int status);
 
+// True when MPI was started (even with one rank). mpirun forwards Ctrl-C / SIGTERM to its
+// ranks and kills them 1 s later, so a run under it saves at once instead of finishing the round.
+bool UnderMpi();
 int RankIndex();  // 0 without mpirun
 int RankCount();  // 1 without mpirun
 bool IsLeaderRank();

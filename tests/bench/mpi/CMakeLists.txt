@@ -5,6 +5,7 @@ felis_require(FELIS_BENCH_MPIRUN "mpirun (Open MPI)" "openmpi-bin" "the MPI benc
 if(FELIS_BENCH_MPIRUN)
   add_test(NAME bench_mpi_smoke
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi_bench.py $<TARGET_FILE:felis>
-                   --cases 4 --bound-cases 4 --repeats 1 --refine 0)
+                   --cases 4 --bound-cases 4 --repeats 1 --refine 0
+                   --improve-drops 1)
   set_tests_properties(bench_mpi_smoke PROPERTIES LABELS "bench;mpi" TIMEOUT 600)
 endif()
