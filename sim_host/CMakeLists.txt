@@ -25,6 +25,9 @@ add_library(felis_sim STATIC
   src/variation.cpp
   src/evaluation.cpp
   src/bus_model.cpp
+  src/bus_loop.cpp
+  src/device_bus.cpp
+  src/faults.cpp
   src/file_read.cpp)
 target_include_directories(felis_sim PUBLIC include)
 target_compile_definitions(felis_sim PRIVATE FELIS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -6,12 +6,14 @@
 #include "felis/hal/canbus/can_board.hpp"
 #include "felis/hal/runner.hpp"
 #include "felis/hal/sim/sim_board.hpp"
+#include "felis/sim/bus_loop.hpp"
 #include "felis/sim/bus_model.hpp"
 
 namespace felis::sim {
 
 Flight FlyClosedLoop(const RobotParams& params, const DropSetup& setup, const Policy& policy,
                      const FlightObserver& observer, fw::ActionSelector* selector) {
+  if (params.faults.Any()) return FlyOverBus(params, setup, policy, observer, selector);
   fw::Controller controller(fw::DefaultControllerConfig());
   controller.SetActionSelector(selector);
   const fw::QTableError err = controller.Start(policy.bytes.data(), policy.bytes.size());

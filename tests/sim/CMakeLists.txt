@@ -9,7 +9,9 @@ add_executable(test_sim
   test_planner.cpp
   test_symmetry.cpp
   test_rollout.cpp
-  test_bus_model.cpp)
+  test_bus_model.cpp
+  test_faults.cpp
+  test_bus_loop.cpp)
 target_link_libraries(test_sim PRIVATE felis_sim GTest::gtest_main felis_warnings)
 target_compile_definitions(test_sim PRIVATE FELIS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "sim")

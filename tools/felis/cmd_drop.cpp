@@ -10,6 +10,7 @@
 #include "felis/sim/closed_loop.hpp"
 #include "felis/sim/open_loop.hpp"
 #include "felis/sim/trace.hpp"
+#include "fault_option.hpp"
 #include "parse_int.hpp"
 #include "policy_load.hpp"
 
@@ -18,7 +19,7 @@ namespace {
 
 struct DropCommandOptions {
   DropOptions drop;
-  std::string actions, trace_path, policy;
+  std::string actions, trace_path, policy, fault;
 };
 
 std::vector<int> ParseActions(const std::string& list) {
@@ -51,8 +52,11 @@ Runner AddDropCommand(CLI::App& app, const CommonOptions& common) {
                  "fly the firmware controller with this table: paper, extended or a file")
       ->excludes(app.get_option("--actions"));
   app.add_option("--trace", o->trace_path, "write the 1 kHz time series as CSV to this file");
+  AddFaultOption(app, &o->fault)->needs(app.get_option("--policy"));
   return [&common, o]() {
-    const sim::RobotParams params = DropParams(common, o->drop);
+    const sim::FaultSchedule faults = FaultOfOption(o->fault);
+    sim::RobotParams params = DropParams(common, o->drop);
+    params.faults = faults;
     const std::vector<int> actions =
         o->actions.empty() ? std::vector<int>{} : ParseActions(o->actions);
     std::unique_ptr<std::ofstream> trace;

@@ -9,6 +9,7 @@
 #include "felis/sim/planner.hpp"
 #include "felis/sim/sarsa.hpp"
 #include "felis/sim/variation.hpp"
+#include "fault_option.hpp"
 #include "initial_conditions.hpp"
 #include "landing_json.hpp"
 #include "policy_load.hpp"
@@ -19,7 +20,7 @@ namespace felis::tools {
 namespace {
 
 struct EvalOptions {
-  std::string policy = "paper", initial = "grid", noise = "on";
+  std::string policy = "paper", initial = "grid", noise = "on", fault;
   uint64_t seed = 1;
   double randomize_pct = 0;
   int threads = 0;
@@ -76,12 +77,17 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
   app.add_option("--refine", o->plan.refine_sweeps, "with --bound: refinement sweeps")
       ->capture_default_str()
       ->check(CLI::Range(0, 10));
+  AddFaultOption(app, &o->fault);
   app.add_flag("--json", o->json, "print the cases and a summary as JSON");
   return [&common, o]() {
     if (!o->bound_seed_policies.empty() && !o->bound) {
       throw std::runtime_error("--bound-seed needs --bound");
     }
-    const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
+    const sim::FaultSchedule faults = FaultOfOption(o->fault);
+    // Every case flies with the faults (its own seed draws the lost frames); the bound's
+    // open-loop search has no controller and no bus, so none apply to it.
+    sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
+    params.faults = faults;
     const sim::Policy policy = LoadPolicyFile(o->policy, params);
     std::vector<sim::Policy> seed_policies;  // loaded before any flying: a bad file fails fast
     for (const std::string& name : o->bound_seed_policies) {
@@ -146,6 +152,7 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
       if (o->bound) jcases.back()["bound_tilt_deg"] = bounds[i];
     }
     nlohmann::json summary = {{"n", cases.size()},
+                              {"fault", sim::FaultSpecText(faults)},
                               {"on_feet_rate", on_feet / static_cast<double>(cases.size())},
                               {"not_landed", not_landed},
                               {"median_tilt_deg", sim::Percentile(tilts, 0.5)},
@@ -158,6 +165,7 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
       std::printf("%s\n", nlohmann::json({{"cases", jcases}, {"summary", summary}}).dump().c_str());
       return 0;
     }
+    if (faults.Any()) std::printf("fault %s\n", sim::FaultSpecText(faults).c_str());
     std::printf("policy %s\n%10s %10s | %9s %9s %9s %8s%s\n", policy.origin.c_str(), "psi0 deg",
                 "theta0 deg", "psi deg", "theta deg", "tilt deg", "on feet",
                 o->bound ? "  bound deg" : "");

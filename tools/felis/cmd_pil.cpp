@@ -329,9 +329,9 @@ Runner AddPilCommand(CLI::App& app, const CommonOptions& common) {
   return [&common, o, at]() {
     PlantOptions& po = o->plant;
     po.lockstep = true;  // the image's port is clocked by the simulator
-    CheckPlantOptions(po, at);
+    CheckPlantOptions(&po, at);
     po.drop = DropSetupOf(o->drop);
-    po.faults.seed = o->drop.seed;
+    po.fault_seed = o->drop.seed;
     const sim::RobotParams params = DropParams(common, o->drop);
 
     const std::string named = ImageMachine(o->image);

@@ -39,15 +39,17 @@ Runner AddPlantCommand(CLI::App& app, const CommonOptions& common) {
       "--no-warm-up", [o]() { o->warm_up = false; },
       "real time: skip the throwaway drop flown before the clock starts (it lets a "
       "code-translating host such as QEMU TCG translate the physics first)");
-  app.add_option("--latency-ms", o->faults.latency_ms,
-                 "real time: delay the plant's IMU and reply frames by this much, ms plant time")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 1000.0));
   CLI::Option* at = AddPlantOptions(app, o.get());
+  app.add_option("--latency-ms", o->fault_flags.latency_ms,
+                 "delay the plant's IMU and reply frames by this much, ms plant time (lockstep: "
+                 "by whole 1 ms steps, rounded up); as --fault latency=MS")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1000.0))
+      ->excludes(app.get_option("--fault"));
   return [&common, o, drop, iface, at]() {
-    CheckPlantOptions(*o, at);
+    CheckPlantOptions(o.get(), at);
     o->drop = DropSetupOf(*drop);
-    o->faults.seed = drop->seed;
+    o->fault_seed = drop->seed;
     const sim::RobotParams params = DropParams(common, *drop);
     const std::unique_ptr<PlantLink> link = OpenSocketCanLink(*iface);
     const PlantRun r =
@@ -55,11 +57,13 @@ Runner AddPlantCommand(CLI::App& app, const CommonOptions& common) {
     PrintLanding(r.landing, *drop, params);  // the same object `felis drop --json` prints
     nlohmann::json bus = r.bus;
     bus["cut_short"] = r.cut_short;
-    bus["faults"] = {{"drop_fraction", o->faults.drop_fraction},
+    const FaultFlags& ff = o->fault_flags;
+    bus["faults"] = {{"spec", sim::FaultSpecText(o->faults)},
+                     {"drop_fraction", o->faults.frame_loss},
                      {"latency_ms", o->faults.latency_ms},
-                     {"silence_servo", o->faults.silence_servo},
-                     {"silence_imu", o->faults.silence_imu},
-                     {"silence_at_s", o->faults.silence_at_s}};
+                     {"silence_servo", ff.silence_servo},
+                     {"silence_imu", ff.silence_imu},
+                     {"silence_at_s", ff.silence_at_s}};
     std::printf("%s\n", nlohmann::json{{"bus", bus}}.dump().c_str());
     return r.cut_short || r.landing.landed ? 0 : 2;
   };

@@ -17,14 +17,6 @@ namespace {
 
 namespace sc = hal::socketcan;
 
-// SplitMix64 (Steele, Lea, Flood 2014): a well-mixed 64-bit hash of one word.
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
-
 double Percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -73,8 +65,8 @@ std::unique_ptr<PlantLink> OpenSocketCanLink(const std::string& iface) {
   return std::make_unique<SocketCanLink>(iface);
 }
 
-PlantBus::PlantBus(PlantLink& link, const std::string& log_path, const FaultOptions& faults)
-    : link_(link), faults_(faults) {
+PlantBus::PlantBus(PlantLink& link, const std::string& log_path, double latency_ms)
+    : link_(link), latency_ms_(latency_ms) {
   if (!log_path.empty() && !log_.Open(log_path, link_.name()))
     throw std::runtime_error(log_path + ": cannot write the candump log");
 }
@@ -91,23 +83,18 @@ bool PlantBus::Write(const can::Frame& f) {
   return true;
 }
 
-bool PlantBus::SendDevice(const can::Frame& f, uint64_t stream_index, bool silenced) {
-  if (silenced) {
+bool PlantBus::SendDevice(const can::Frame& f, sim::FrameFate fate) {
+  if (fate == sim::FrameFate::kSilenced) {
     ++counters_.silenced;
     return false;
   }
-  if (faults_.drop_fraction > 0.0) {
-    const uint64_t h = SplitMix64(SplitMix64(faults_.seed ^ 0xD509F4A3C1E2B6A7ULL) ^
-                                  (uint64_t{f.id} << 48) ^ stream_index);
-    // Top 53 bits as a uniform double in [0, 1).
-    if (static_cast<double>(h >> 11) * 0x1.0p-53 < faults_.drop_fraction) {
-      ++counters_.dropped;
-      return false;
-    }
+  if (fate == sim::FrameFate::kLost) {
+    ++counters_.dropped;
+    return false;
   }
-  if (faults_.latency_ms > 0.0) {
+  if (latency_ms_ > 0.0) {
     const int64_t now = sc::MonotonicNs();
-    queue_.push_back({now, now + static_cast<int64_t>(faults_.latency_ms * 1e6), f});
+    queue_.push_back({now, now + static_cast<int64_t>(latency_ms_ * 1e6), f});
     return true;
   }
   return Write(f);

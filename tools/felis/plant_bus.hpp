@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 // The bus of `felis plant` and `felis pil`: one link to the controller (plant_link.hpp: a CAN_RAW
-// socket or an slcan stream), every frame logged (candump -L), with the plant's fault
-// injection on its outgoing device frames (IMU, MIT replies): a deterministic drop fraction,
-// an added latency and silencing are applied here, counted, and reported in the plant's JSON
-// (PlantBus::Report). Lockstep frames (SYNC, CONTROL) are never dropped or delayed.
+// socket or an slcan stream), every frame logged (candump -L). The plant's device frames (IMU,
+// MIT replies) go out with their fate under the fault schedule (felis/sim/faults.hpp, decided
+// by the caller with sim::FateOf, the same draw the in-process loop makes): lost and silenced
+// frames are counted here, and in real time the schedule's latency queues the rest; all of it
+// is reported in the plant's JSON (PlantBus::Report). Lockstep frames (SYNC, CONTROL) are never
+// faulted.
 #pragma once
 
 #include <cstdint>
@@ -14,24 +16,16 @@
 
 #include "felis/can/frame.hpp"
 #include "felis/hal/socketcan/candump_log.hpp"
+#include "felis/sim/faults.hpp"
 #include "plant_link.hpp"
 
 namespace felis::tools {
-
-struct FaultOptions {
-  double drop_fraction = 0.0;  // of the outgoing device frames, in [0, 1)
-  double latency_ms = 0.0;     // added to every outgoing device frame (real time only)
-  int silence_servo = 0;       // 1 or 2: that servo stops replying at silence_at_s; 0 = none
-  bool silence_imu = false;    // the IMU stops sending at silence_at_s
-  double silence_at_s = -1.0;  // plant time, s
-  uint64_t seed = 1;
-};
 
 // Counters of one run (plant side).
 struct BusCounters {
   uint64_t sent = 0;         // frames written to the link
   uint64_t received = 0;     // frames read from the link (controller frames)
-  uint64_t dropped = 0;      // device frames dropped by --drop-fraction
+  uint64_t dropped = 0;      // device frames lost (the schedule's frame loss)
   uint64_t silenced = 0;     // device frames not sent because the device is silenced
   uint64_t send_failed = 0;  // link refused (ENOBUFS budget exhausted, interface down)
   uint64_t imu_samples = 0, replies = 0, commands = 0, telemetry = 0, other = 0;
@@ -39,14 +33,14 @@ struct BusCounters {
 
 class PlantBus {
  public:
-  // Binds the bus to `link` (which must outlive it). Throws std::runtime_error when the log
-  // cannot be opened.
-  PlantBus(PlantLink& link, const std::string& log_path, const FaultOptions& faults);
+  // Binds the bus to `link` (which must outlive it); device frames are queued latency_ms (wall
+  // time) late, 0 for none (lockstep delays by whole steps itself, sim::DeviceDelayLine).
+  // Throws std::runtime_error when the log cannot be opened.
+  PlantBus(PlantLink& link, const std::string& log_path, double latency_ms);
 
-  // A device frame (IMU, reply): dropped with probability drop_fraction, decided by a hash of
-  // (seed, id, stream_index) so that the same frames drop whatever the interleaving; else
-  // sent now, or queued latency_ms late. Returns true if it was sent or queued.
-  bool SendDevice(const can::Frame& f, uint64_t stream_index, bool silenced);
+  // A device frame (IMU, reply) with its fate: a lost or silenced one is counted, a sent one
+  // written now or queued latency_ms late. Returns true if it was sent or queued.
+  bool SendDevice(const can::Frame& f, sim::FrameFate fate);
   // A protocol frame (SYNC, CONTROL): sent at once. Returns false if the socket refused it.
   bool SendControl(const can::Frame& f);
   // Sends the queued (delayed) frames that are due at `now_ns` (CLOCK_MONOTONIC).
@@ -73,7 +67,7 @@ class PlantBus {
   };
   PlantLink& link_;
   hal::socketcan::CandumpLogger log_;
-  FaultOptions faults_;
+  double latency_ms_;
   BusCounters counters_;
   std::deque<Queued> queue_;
   // CLOCK_REALTIME of the latest IMU accel frame writes (ring), and how many were written.

@@ -5,9 +5,11 @@
 // (docs/can.md). Replies are built with sim::ReplyFromPlant() and commands read with
 // sim::VelocityFromCommand(), the same path the in-process loop (sim_host/src/closed_loop.cpp) runs
 // through sim::FeedbackViaBus()/sim::CommandViaBus(), so without fault injection the landing equals
-// `felis drop --policy P --json` bit for bit. With --drop-fraction or silencing the run stays
-// deterministic (the drops are a function of the seed and the frame, SYNC counts only what was
-// sent).
+// `felis drop --policy P --json` bit for bit. The step's device frames and their fates under the
+// fault schedule come from sim::DeviceFramesOfStep, latency from sim::DeviceDelayLine: the code
+// the in-process bus loop (felis drop/eval --fault, sim_host/src/bus_loop.cpp) runs, so with the
+// same schedule and seed the controller gets the same frames either way. SYNC counts only what
+// was sent in its step.
 #include <stdexcept>
 #include <string>
 
@@ -16,6 +18,7 @@
 #include "felis/hal/canbus/can_board.hpp"
 #include "felis/hal/socketcan/can_socket.hpp"
 #include "felis/sim/bus_model.hpp"
+#include "felis/sim/device_bus.hpp"
 #include "plant_run.hpp"
 
 namespace felis::tools {
@@ -45,13 +48,40 @@ void WaitHello(PlantBus& bus, bool lockstep, int timeout_s) {
                            std::to_string(timeout_s) + " s");
 }
 
+namespace {
+
+// Step k's device frames: the lost and silenced counted, the sent through the delay line;
+// returns how many went out at this step (what SYNC(k) announces).
+uint32_t SendStepFrames(const sim::Plant& plant, uint32_t k, const PlantOptions& o,
+                        const can::MotorConfig* motors, sim::DeviceDelayLine* line,
+                        PlantBus* bus) {
+  for (const sim::DeviceFrame& d :
+       sim::DeviceFramesOfStep(plant, k, motors, o.faults, o.fault_seed)) {
+    if (d.fate == sim::FrameFate::kSent) {
+      line->Put(k, d.frame);
+    } else {
+      bus->SendDevice(d.frame, d.fate);  // counted
+    }
+  }
+  uint32_t sent = 0;
+  for (can::Frame due; line->TakeDue(k, &due);) {
+    if (!bus->SendDevice(due, sim::FrameFate::kSent)) continue;
+    ++sent;
+    if (due.id == can::kImuAccelId) ++bus->counters().imu_samples;
+    if (due.id != can::kImuAccelId && due.id != can::kImuGyroId) ++bus->counters().replies;
+  }
+  return sent;
+}
+
+}  // namespace
+
 PlantRun RunLockstep(const sim::RobotParams& params, const PlantOptions& o, PlantLink& link) {
   const hal::canbus::CanBoardConfig bus_cfg;  // servo ranges and ids the controller also uses
-  PlantBus bus(link, o.log_path, o.faults);
+  PlantBus bus(link, o.log_path, 0.0);
   can::Decoder dec(bus_cfg.motors, fw::kNumServos);
   WaitHello(bus, true, o.hello_timeout_s);
   sim::Plant plant(params, o.drop);
-  const double silence_at = o.faults.silence_at_s;
+  sim::DeviceDelayLine line(sim::LatencyTicks(o.faults, 1000000u / params.imu.rate_hz));
   can::Frame f;
   can::Message m;
   int64_t ts = 0;
@@ -62,32 +92,7 @@ PlantRun RunLockstep(const sim::RobotParams& params, const PlantOptions& o, Plan
       break;
     }
     if (o.on_step) o.on_step(k);
-    const bool silent = silence_at >= 0 && plant.time_s() >= silence_at;
-    const uint16_t seq = static_cast<uint16_t>(k);
-    const sim::ImuRaw& imu = plant.imu();
-    can::ImuVector gyro{seq, {}}, accel{seq, {}};
-    for (int i = 0; i < 3; ++i) {
-      gyro.raw[i] = sim::ImuRawViaBus(imu.gyro[i]);
-      accel.raw[i] = sim::ImuRawViaBus(imu.accel[i]);
-    }
-    const bool imu_silent = silent && o.faults.silence_imu;
-    uint32_t sent = 0;
-    sent += bus.SendDevice(can::EncodeImuGyro(gyro), k, imu_silent) ? 1 : 0;
-    const bool accel_sent = bus.SendDevice(can::EncodeImuAccel(accel), k, imu_silent);
-    sent += accel_sent ? 1 : 0;
-    bus.counters().imu_samples += accel_sent ? 1 : 0;
-    for (int j = 0; j < fw::kNumServos; ++j) {
-      const sim::ServoFeedback fb = plant.servo_feedback(j);
-      const bool ok = bus.SendDevice(
-          can::EncodeMitReply(
-              bus_cfg.motors[j],
-              sim::ReplyFromPlant(bus_cfg.motors[j], fb.angle_rad, fb.velocity_rad_s, 0.0),
-              nullptr),
-          uint64_t{k} * fw::kNumServos + static_cast<uint64_t>(j),  // both replies share ID 0
-          silent && o.faults.silence_servo == j + 1);
-      sent += ok ? 1 : 0;
-      bus.counters().replies += ok ? 1 : 0;
-    }
+    const uint32_t sent = SendStepFrames(plant, k, o, bus_cfg.motors, &line, &bus);
     if (!bus.SendControl(can::Encode(can::LockstepSync{k, static_cast<uint8_t>(sent)})))
       throw std::runtime_error("plant: CAN send failed");
     uint32_t frames = 0;

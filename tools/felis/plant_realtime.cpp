@@ -8,7 +8,9 @@
 // --reply-rate-hz 0 each command is answered at once with that servo's reply, as a bare MIT
 // servo does. The servo model zeroes a command older than servo.command_timeout_s (plant
 // time). A late step (the physics fell behind the wall clock) runs at once and is counted;
-// the plant then catches up. Fault injection (PlantBus) applies to the IMU and reply frames.
+// the plant then catches up. The fault schedule (felis/sim/faults.hpp, sim::FateOf, the draw the
+// in-process loop makes) applies to the IMU and reply frames; its latency is a wall-time queue
+// in PlantBus.
 // After the drop (or --max-time-s) the plant sends CONTROL end, which stops felis-fw.
 // Before the clock starts, a throwaway drop is flown open loop (unless --no-warm-up): a host
 // that translates code on first use (QEMU TCG) would otherwise stall for tens of ms the first
@@ -75,8 +77,9 @@ class RealTimePlant {
   }
 
  private:
-  bool Silenced() const {
-    return o_.faults.silence_at_s >= 0 && plant_.time_s() >= o_.faults.silence_at_s;
+  sim::FrameFate Fate(sim::FaultDevice d, const can::Frame& f, uint64_t index) const {
+    return sim::FateOf(o_.faults, o_.fault_seed, d, f.id, index, plant_.time_s(),
+                       plant_.release_time_s());
   }
 
   void SendImu(uint32_t k) {
@@ -87,9 +90,9 @@ class RealTimePlant {
       gyro.raw[i] = sim::ImuRawViaBus(imu.gyro[i]);
       accel.raw[i] = sim::ImuRawViaBus(imu.accel[i]);
     }
-    const bool silent = Silenced() && o_.faults.silence_imu;
-    bus_->SendDevice(can::EncodeImuGyro(gyro), k, silent);
-    if (bus_->SendDevice(can::EncodeImuAccel(accel), k, silent)) ++bus_->counters().imu_samples;
+    const can::Frame g = can::EncodeImuGyro(gyro), a = can::EncodeImuAccel(accel);
+    bus_->SendDevice(g, Fate(sim::FaultDevice::kImu, g, k));
+    if (bus_->SendDevice(a, Fate(sim::FaultDevice::kImu, a, k))) ++bus_->counters().imu_samples;
   }
 
   void Reply(int j) {
@@ -98,7 +101,7 @@ class RealTimePlant {
     const can::Frame f = can::EncodeMitReply(
         motor, sim::ReplyFromPlant(motor, fb.angle_rad, fb.velocity_rad_s, 0.0), nullptr);
     const uint64_t index = reply_count_[j]++ * fw::kNumServos + static_cast<uint64_t>(j);
-    if (bus_->SendDevice(f, index, Silenced() && o_.faults.silence_servo == j + 1))
+    if (bus_->SendDevice(f, Fate(sim::ServoDevice(j), f, index)))
       ++bus_->counters().replies;
   }
 
@@ -153,9 +156,8 @@ class RealTimePlant {
 }  // namespace
 
 PlantRun RunRealTime(const sim::RobotParams& params, const PlantOptions& o, PlantLink& link) {
-  FaultOptions faults = o.faults;
-  faults.latency_ms *= o.time_scale;  // --latency-ms is plant time, like every other time
-  PlantBus bus(link, o.log_path, faults);
+  // The latency is plant time, like every other time.
+  PlantBus bus(link, o.log_path, o.faults.latency_ms * o.time_scale);
   if (o.warm_up) {
     sim::Plant warm(params, o.drop);
     for (int k = 0; !warm.done(); ++k) {

@@ -10,11 +10,23 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "felis/sim/faults.hpp"
 #include "felis/sim/plant.hpp"
 #include "felis/sim/robot_params.hpp"
 #include "plant_bus.hpp"
 
 namespace felis::tools {
+
+// The command line's spellings of a fault schedule (plant_options.hpp turns them into one):
+// --fault SPEC, or the older --drop-fraction, --latency-ms and --silence-* options.
+struct FaultFlags {
+  std::string spec;
+  double drop_fraction = 0.0;
+  double latency_ms = 0.0;
+  int silence_servo = 0;  // 1 or 2; 0 = none
+  bool silence_imu = false;
+  double silence_at_s = -1.0;
+};
 
 struct PlantOptions {
   std::string log_path;
@@ -28,7 +40,10 @@ struct PlantOptions {
   // bare MIT servo does (then the firmware's PD sees feedback one 20 ms servo period old).
   int reply_rate_hz = 1000;
   bool warm_up = true;  // real time: fly a throwaway drop before the clock starts
-  FaultOptions faults;
+  // On the plant's device frames (felis/sim/faults.hpp), from fault_flags (CheckPlantOptions).
+  sim::FaultSchedule faults;
+  uint64_t fault_seed = 1;  // the frame-loss draw's seed: the drop's, as in process
+  FaultFlags fault_flags;
   // Lockstep: called at the start of every step (progress reports).
   std::function<void(uint32_t step)> on_step;
 };

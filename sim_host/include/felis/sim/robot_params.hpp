@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "felis/sim/faults.hpp"
+
 namespace felis::sim {
 
 // Thrown for a missing, unknown, mistyped or out-of-range key; what() names the key.
@@ -76,6 +78,10 @@ struct RobotParams {
   DropParams drop;
   ContactParams contact;
   ControllerParams controller;
+  // Not a key of the robot file: the device faults this robot flies with (faults.hpp; felis drop
+  // and felis eval --fault). None by default; with any, the in-process loop flies the firmware
+  // behind the CAN board (bus_loop.hpp).
+  FaultSchedule faults;
 
   int ActionCount() const {
     const int n = static_cast<int>(controller.action_levels_deg.size());
