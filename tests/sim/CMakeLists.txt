@@ -24,6 +24,9 @@ add_test(NAME felis_input_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:fel
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/input -DROBOT=${CMAKE_SOURCE_DIR}/config/robot.json
          -P ${CMAKE_CURRENT_SOURCE_DIR}/input_cli.cmake)
 set_tests_properties(felis_input_cli PROPERTIES LABELS "sim;cli" TIMEOUT 300)
+add_test(NAME felis_fault_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/fault_cli.cmake)
+set_tests_properties(felis_fault_cli PROPERTIES LABELS "sim;cli" TIMEOUT 300)
 
 # felis export: the deployable form (one action per state); errors, no partial files.
 add_test(NAME felis_export_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>

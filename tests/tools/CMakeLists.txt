@@ -5,6 +5,17 @@ target_include_directories(test_tools PRIVATE ${CMAKE_SOURCE_DIR}/tools/felis)
 target_link_libraries(test_tools PRIVATE GTest::gtest_main felis_warnings)
 gtest_discover_tests(test_tools DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "tools")
 
+# The lockstep bus plant of felis plant/pil against the firmware over an in-memory link: the
+# same faults land as in process (no VM needed).
+find_package(nlohmann_json REQUIRED)
+add_executable(test_plant_loopback plant_loopback_test.cpp
+               ${CMAKE_SOURCE_DIR}/tools/felis/plant_lockstep.cpp
+               ${CMAKE_SOURCE_DIR}/tools/felis/plant_bus.cpp)
+target_include_directories(test_plant_loopback PRIVATE ${CMAKE_SOURCE_DIR}/tools/felis)
+target_link_libraries(test_plant_loopback PRIVATE felis_sim felis_hal_socketcan
+                      nlohmann_json::nlohmann_json GTest::gtest_main felis_warnings)
+gtest_discover_tests(test_plant_loopback DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "sim;tools")
+
 # A missing test dependency stops the default configure (cmake/felis_require.cmake).
 add_test(NAME felis_configure_requires_all
          COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_SOURCE_DIR}
