@@ -23,6 +23,7 @@ add_library(felis_sim STATIC
   src/rollout.cpp
   src/planner.cpp
   src/variation.cpp
+  src/state_spaces.cpp
   src/evaluation.cpp
   src/bus_model.cpp
   src/bus_loop.cpp

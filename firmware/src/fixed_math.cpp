@@ -179,8 +179,8 @@ SinCosQ30 SinCos(BinaryAngle a) {
     z -= (static_cast<int32_t>(kAtanTable[i]) ^ m) - m;
   }
   constexpr int32_t kOne = 1 << 30;
-  xi = xi > kOne ? kOne : (xi < -kOne ? -kOne : xi);
-  yi = yi > kOne ? kOne : (yi < -kOne ? -kOne : yi);
+  xi = Clamp(xi, -kOne, kOne);
+  yi = Clamp(yi, -kOne, kOne);
   if (negate) {
     xi = -xi;
     yi = -yi;

@@ -63,13 +63,13 @@ int BulletIndex(Link link) {
 
 }  // namespace
 
-const char* PhaseName(Phase phase) {
-  switch (phase) {
-    case Phase::kHeld:
+const char* DropStageName(DropStage stage) {
+  switch (stage) {
+    case DropStage::kHeld:
       return "held";
-    case Phase::kFalling:
+    case DropStage::kFalling:
       return "falling";
-    case Phase::kLanded:
+    case DropStage::kLanded:
       return "landed";
   }
   return "?";
@@ -269,20 +269,20 @@ void Plant::StepImuPeriod() {
   if (done_) return;
   const double imu_dt_s = 1.0 / params_.imu.rate_hz;
   Eigen::Vector3d rate_world = Eigen::Vector3d::Zero();
-  if (phase_ == Phase::kHeld && time_s_ >= params_.drop.hold_s - 1e-12) {
-    phase_ = Phase::kFalling;  // released from rest
+  if (stage_ == DropStage::kHeld && time_s_ >= params_.drop.hold_s - 1e-12) {
+    stage_ = DropStage::kFalling;  // released from rest
   }
-  if (phase_ == Phase::kHeld) {
+  if (stage_ == DropStage::kHeld) {
     time_s_ += imu_dt_s;
     for (auto& s : servos_) s.Advance(imu_dt_s, time_s_);
   } else {
     for (int k = 0; k < substeps_per_imu_ && !done_; ++k) {
-      if (phase_ == Phase::kFalling) pre_step_state_ = state();
+      if (stage_ == DropStage::kFalling) pre_step_state_ = state();
       PhysicsStep();
-      if (phase_ == Phase::kFalling) {
+      if (stage_ == DropStage::kFalling) {
         // A step whose solver saw ground contact is the landing; its impulses are not flight.
         DetectContact();
-        if (phase_ == Phase::kFalling) {
+        if (stage_ == DropStage::kFalling) {
           const PlantState s = state();
           landing_.angmom_drift_kg_m2_s =
               std::max(landing_.angmom_drift_kg_m2_s, (s.angmom_kg_m2_s - angmom0_).norm());
@@ -292,7 +292,7 @@ void Plant::StepImuPeriod() {
       } else if (time_s_ - contact_time_s_ >= params_.drop.post_contact_s - 1e-12) {
         done_ = true;
       }
-      if (phase_ == Phase::kFalling && time_s_ - params_.drop.hold_s > params_.drop.max_fall_s) {
+      if (stage_ == DropStage::kFalling && time_s_ - params_.drop.hold_s > params_.drop.max_fall_s) {
         done_ = true;  // never touched the ground: landed stays false
       }
     }
@@ -320,7 +320,7 @@ void Plant::DetectContact() {
     }
   }
   if (!touching) return;
-  phase_ = Phase::kLanded;
+  stage_ = DropStage::kLanded;
   contact_time_s_ = time_s_;
   const PlantState& s = pre_step_state_;  // the flight's last instant, before contact impulses
   const PostureDeg posture = PostureFromOrientation(s.front_to_world.toRotationMatrix());
@@ -354,7 +354,7 @@ PlantState Plant::state() const {
   const btMultiBody& mb = *bullet_->body;
   PlantState s{};
   s.time_s = time_s_;
-  s.phase = phase_;
+  s.stage = stage_;
   std::array<Eigen::Matrix3d, kLinkCount> rot;
   std::array<Eigen::Vector3d, kLinkCount> pos, vel, omega;
   btVector3 w_local[kLinkCount], v_local[kLinkCount];

@@ -29,7 +29,7 @@ void WriteTraceRow(const Plant& plant, std::ostream& out) {
                 "%.6f,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
                 "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%d,%d,%d,%d,%d,%.17g,%.17g,%.17g,%.17g,"
                 "%.17g,%.17g,%.17g,%.17g,%.17g\n",
-                s.time_s, PhaseName(s.phase), qf.w(), qf.x(), qf.y(), qf.z(), qr.w(), qr.x(),
+                s.time_s, DropStageName(s.stage), qf.w(), qf.x(), qf.y(), qf.z(), qr.w(), qr.x(),
                 qr.y(), qr.z(), s.joint_rad[0], s.joint_rad[1], s.joint_rad_s[0], s.joint_rad_s[1],
                 plant.servo_command(0), plant.servo_command(1), fb0.angle_rad, fb1.angle_rad,
                 fb0.velocity_rad_s, fb1.velocity_rad_s, imu.gyro[0], imu.gyro[1], imu.gyro[2],

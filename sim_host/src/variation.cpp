@@ -4,17 +4,6 @@
 #include <random>
 
 namespace felis::sim {
-namespace {
-
-// Degrees to a binary angle's signed raw value (2^32 per turn).
-int32_t DegToBa(double deg) {
-  return static_cast<int32_t>(deg / 360.0 * 4294967296.0);
-}
-uint32_t WidthBa(double deg) {
-  return static_cast<uint32_t>(deg / 360.0 * 4294967296.0);
-}
-
-}  // namespace
 
 PostureDeg RandomOrientation(uint64_t seed, double max_pitch_deg) {
   std::mt19937_64 rng(seed ^ 0x0e1e7a7e5ull);
@@ -40,17 +29,6 @@ RobotParams WithoutSensorNoise(RobotParams p) {
   p.imu.gyro_noise_dps_rthz = p.imu.accel_noise_ug_rthz = 0;
   p.imu.gyro_bias_max_dps = p.imu.accel_bias_max_mg = 0;
   return p;
-}
-
-fw::StateSpace ExtendedStateSpace() {
-  fw::StateSpace s;
-  s.num_dims = 5;
-  s.dim[0] = {fw::Feature::kPsi, true, 16, INT32_MIN, 1u << 28};
-  s.dim[1] = {fw::Feature::kPsi, false, 8, DegToBa(-22.5), WidthBa(5.625)};
-  s.dim[2] = {fw::Feature::kTheta, false, 2, DegToBa(-22.5), WidthBa(22.5)};
-  s.dim[3] = {fw::Feature::kJoint1, false, 5, DegToBa(-112.5), WidthBa(45.0)};
-  s.dim[4] = {fw::Feature::kJoint2, false, 5, DegToBa(-112.5), WidthBa(45.0)};
-  return s;
 }
 
 }  // namespace felis::sim

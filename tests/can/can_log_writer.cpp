@@ -41,12 +41,12 @@ int main(int argc, char** argv) {
   logger.Log(t_ns, can::EncodeMitReply(m[1], can::MitReply{2, 1000, -2000, 3000}, nullptr));
   logger.Log(t_ns, can::EncodeImuGyro(can::ImuVector{1, {-32767, 0, 32767}}));
   logger.Log(t_ns, can::EncodeImuAccel(can::ImuVector{1, {0, 0, 2048}}));
-  logger.Log(t_ns, can::Encode(can::TelemetryStatus{1, can::Phase::kFalling, 0, 300}));
+  logger.Log(t_ns, can::Encode(can::TelemetryStatus{1, can::WirePhase::kFalling, 0, 300}));
   logger.Log(t_ns, can::Encode(can::TelemetryAttitude{-32768, 100, 1023, 3}));
   logger.Log(t_ns, can::Encode(can::TelemetryServo{{1, 2}, {3, 4}}));
   logger.Log(t_ns, can::Encode(can::TelemetryBus{1, 2, 3, 4}));
   logger.Log(t_ns, can::Encode(can::LockstepSync{7, 4}));
-  logger.Log(t_ns, can::Encode(can::LockstepDone{7, 2, can::Phase::kHeld}));
+  logger.Log(t_ns, can::Encode(can::LockstepDone{7, 2, can::WirePhase::kHeld}));
   logger.Log(t_ns, can::Encode(can::LockstepControl{}));
   std::fclose(out);
   logger.Close();

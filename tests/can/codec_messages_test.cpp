@@ -75,13 +75,13 @@ TEST(Imu, RejectsInvalidSampleWrongDlcAndCrossedIds) {
 }
 
 TEST(Telemetry, StatusLayoutAndRanges) {
-  TelemetryStatus s{0xBEEF, Phase::kFault, kFaultImuStale | kFaultServo2Stale, 0x01020304};
+  TelemetryStatus s{0xBEEF, WirePhase::kFault, kFaultImuStale | kFaultServo2Stale, 0x01020304};
   const Frame f = Encode(s);
   EXPECT_EQ(f.id, 0x100U);
   EXPECT_EQ(DataOf(f), (Bytes{0xEF, 0xBE, 0x03, 0x05, 0x04, 0x03, 0x02, 0x01}));
   TelemetryStatus d;
   ASSERT_EQ(Decode(f, &d), Status::kOk);
-  EXPECT_EQ(d.phase, Phase::kFault);
+  EXPECT_EQ(d.phase, WirePhase::kFault);
   EXPECT_EQ(d.fault_flags, 0x05);
   EXPECT_EQ(d.time_ms, 0x01020304U);
   Frame bad = f;
@@ -134,11 +134,11 @@ TEST(Lockstep, FramesLayoutAndRanges) {
   EXPECT_EQ(s.dlc, 5);
   EXPECT_EQ(DataOf(s), (Bytes{0x03, 0x02, 0x01, 0x00, 4, 0, 0, 0}));
   LockstepDone done;
-  const Frame d = Encode(LockstepDone{7, 2, Phase::kFalling});
+  const Frame d = Encode(LockstepDone{7, 2, WirePhase::kFalling});
   EXPECT_EQ(d.dlc, 6);
   ASSERT_EQ(Decode(d, &done), Status::kOk);
   EXPECT_EQ(done.step, 7U);
-  EXPECT_EQ(done.phase, Phase::kFalling);
+  EXPECT_EQ(done.phase, WirePhase::kFalling);
   Frame bad = d;
   bad.data[5] = 9;
   EXPECT_EQ(Decode(bad, &done), Status::kOutOfRange);

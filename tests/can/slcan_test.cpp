@@ -70,7 +70,7 @@ TEST(Slcan, EveryFelisFrameRoundTrips) {
       can::EncodeMitReply(m1, can::MitReply{1, -1000000, 500000, 0}, nullptr),
       can::EncodeMitCommand(m1, can::MitCommand{1570796, -2000000, 0, 20000, 0}, nullptr),
       can::Encode(can::LockstepSync{123456, 4}),
-      can::Encode(can::LockstepDone{123456, 2, can::Phase::kFalling}),
+      can::Encode(can::LockstepDone{123456, 2, can::WirePhase::kFalling}),
       can::Encode(can::LockstepControl{can::LockstepOp::kEnd}),
   };
   LineDecoder d;

@@ -182,13 +182,13 @@ void TestFelisFwLockstep() {
         if (m.done.step != k || m.done.data_frames != frames) {
           ++bad_done;
         }
-        if (m.done.phase == can::Phase::kFalling && release_step < 0) {
+        if (m.done.phase == can::WirePhase::kFalling && release_step < 0) {
           release_step = static_cast<int>(k);
         }
-        if (m.done.phase == can::Phase::kLanded && landed_step < 0) {
+        if (m.done.phase == can::WirePhase::kLanded && landed_step < 0) {
           landed_step = static_cast<int>(k);
         }
-        if (m.done.phase == can::Phase::kFault) {
+        if (m.done.phase == can::WirePhase::kFault) {
           ++fault_steps;
         }
         continue;

@@ -6,8 +6,10 @@
 # build/cortex-m3 unless FELIS_PIL_M4_BUILD / FELIS_PIL_M3_BUILD say otherwise); the fixture
 # test pil.images builds them first (configuring a tree from its preset if needed), so
 # `ctest -L pil` needs no other step, and a missing image fails the tests: they never skip.
+# The project's own targets: a build without them is a broken tree, never a reason to skip.
 if(NOT TARGET felis)
-  return()
+  message(FATAL_ERROR "tests/pil: the felis command (target felis, tools/) is not in this build: "
+                      "the PIL tests would be lost")
 endif()
 set(FELIS_PIL_M4_BUILD ${PROJECT_SOURCE_DIR}/build/cortex-m4 CACHE PATH
     "Cortex-M4 build tree whose felis-fw.elf the pil tests fly")
@@ -50,10 +52,19 @@ add_test(NAME pil.m4.lossy_bus_differs
                  --build ${FELIS_PIL_M4_BUILD} --out ${pil_out}/m4 --name lossy)
 # Through a real SocketCAN interface: in the HIL VM (tests/hil/run_vcan.sh --mcu), slcand attaches
 # the M4 image's slcan UART as slcan0 and felis plant --can slcan0 --lockstep flies against it.
+# It needs the HIL VM's pieces (tests/hil, which defines qemu_exit): with FELIS_REQUIRE_ALL they
+# are required there, so a missing qemu_exit is a broken tree; without, tests/hil warned that it
+# left the HIL group out, and this test goes with it, said here too.
 if(TARGET qemu_exit)
   add_test(NAME pil.m4.hil_slcan0
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_hil_slcan.sh ${FELIS_PIL_M4_BUILD}
                    $<TARGET_FILE:felis> $<TARGET_FILE:qemu_exit> ${CMAKE_CURRENT_BINARY_DIR}/vm)
+elseif(FELIS_REQUIRE_ALL)
+  message(FATAL_ERROR "tests/pil: no qemu_exit target (tests/hil): pil.m4.hil_slcan0 would be "
+                      "lost")
+else()
+  message(WARNING "tests/pil: the HIL group is left out (FELIS_REQUIRE_ALL=OFF), and with it "
+                  "pil.m4.hil_slcan0")
 endif()
 
 # Bad input and images that do not fly: clear errors (pil_cli.cmake).

@@ -37,7 +37,7 @@ BulletFlight FlyBullet(const RobotParams& p, const DropSetup& setup,
                        const std::vector<int>& actions) {
   BulletFlight f;
   f.landing = RunOpenLoopDrop(p, setup, actions, [&f](const Plant& plant) {
-    if (plant.phase() != Phase::kFalling) return;
+    if (plant.stage() != DropStage::kFalling) return;
     const PlantState s = plant.state();
     f.joints.push_back({s.time_s, s.joint_rad, s.joint_rad_s});
     f.states.push_back(s);

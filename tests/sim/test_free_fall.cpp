@@ -86,7 +86,7 @@ TEST(FreeFall, FallingCatEffectRollsWithZeroMomentum) {
   const RobotParams p = DefaultRobotParams();
   double max_l = 0;
   const LandingReport r = RunOpenLoopDrop(p, {180.0, 0.0, 1}, kSweep, [&](const Plant& plant) {
-    if (plant.phase() == Phase::kFalling) {
+    if (plant.stage() == DropStage::kFalling) {
       max_l = std::max(max_l, plant.state().angmom_kg_m2_s.norm());
     }
   });

@@ -23,11 +23,11 @@ TEST(Imu, HeldReadsLocalGravityFallingReadsZeroImpactSpikes) {
   double fall_true_max = 0, impact_max = 0;
   RunOpenLoopDrop(p, {180.0, 0.0, 3}, {}, [&](const Plant& plant) {
     const double f_true = plant.true_specific_force_m_s2().norm();
-    if (plant.phase() == Phase::kHeld) {
+    if (plant.stage() == DropStage::kHeld) {
       held_sum += AccelG(plant);
       ++held_n;
       EXPECT_NEAR(f_true, p.drop.gravity_m_s2, 1e-12);
-    } else if (plant.phase() == Phase::kFalling) {
+    } else if (plant.stage() == DropStage::kFalling) {
       fall_sum += AccelG(plant);
       ++fall_n;
       fall_true_max = std::max(fall_true_max, f_true);
@@ -62,7 +62,7 @@ TEST(Imu, GyroIntegratesToTheTrueRotation) {
     const Eigen::Vector3d rate =
         (Eigen::Vector3d(g[0], g[1], g[2]) / p.imu.gyro_lsb_per_dps - bias_dps) * M_PI / 180.0;
     const PlantState s = plant.state();
-    if (plant.phase() == Phase::kFalling) {
+    if (plant.stage() == DropStage::kFalling) {
       if (!started) {
         start = s.front_to_world;
         started = true;

@@ -40,7 +40,7 @@ TEST_P(PolicyPhysics, MujocoReplayOfTheFirmwaresJointsEndsAtTheSameAttitude) {
   PlantState first{}, last{};
   const Flight f = FlyClosedLoop(p, {c.psi0_deg, c.theta0_deg, 1}, policy,
                                  [&](const Plant& plant, const fw::TickOutputs&) {
-                                   if (plant.phase() != Phase::kFalling) return;
+                                   if (plant.stage() != DropStage::kFalling) return;
                                    const PlantState s = plant.state();
                                    if (joints.empty()) first = s;
                                    last = s;

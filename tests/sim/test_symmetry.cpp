@@ -11,6 +11,7 @@
 
 #include "felis/sim/open_loop.hpp"
 #include "felis/sim/trainer.hpp"
+#include "felis/sim/state_spaces.hpp"
 #include "felis/sim/variation.hpp"
 
 namespace felis::sim {

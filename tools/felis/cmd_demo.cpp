@@ -280,7 +280,7 @@ int RunDemo(const CommonOptions& common, const DemoOptions& o) {
 
 }  // namespace
 
-Runner AddDemoCommand(CLI::App& app, const CommonOptions& common) {
+CommandAction AddDemoCommand(CLI::App& app, const CommonOptions& common) {
   auto o = std::make_shared<DemoOptions>();
   app.add_option("--policy", o->policy, "table the learned robot flies: paper, extended or a file")
       ->capture_default_str();

@@ -42,7 +42,7 @@ std::vector<int> ParseActions(const std::string& list) {
 
 }  // namespace
 
-Runner AddDropCommand(CLI::App& app, const CommonOptions& common) {
+CommandAction AddDropCommand(CLI::App& app, const CommonOptions& common) {
   auto o = std::make_shared<DropCommandOptions>();
   AddDropOptions(app, &o->drop);
   app.add_option("--actions", o->actions,

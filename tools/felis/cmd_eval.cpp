@@ -46,7 +46,7 @@ std::vector<int> ActionsOf(const sim::Flight& flight) {
 
 }  // namespace
 
-Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
+CommandAction AddEvalCommand(CLI::App& app, const CommonOptions& common) {
   auto o = std::make_shared<EvalOptions>();
   app.add_option("--policy", o->policy, "paper, extended or a policy file")->capture_default_str();
   app.add_option("--initial", o->initial,

@@ -36,7 +36,7 @@ const char* ValueTypeName(uint8_t value_type) {
 
 }  // namespace
 
-Runner AddExportCommand(CLI::App& app, const CommonOptions& common) {
+CommandAction AddExportCommand(CLI::App& app, const CommonOptions& common) {
   auto o = std::make_shared<ExportOptions>();
   app.add_option("--policy", o->policy,
                  "table to export: paper, extended or a table file (either form; a deployable "

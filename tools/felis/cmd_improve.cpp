@@ -69,7 +69,7 @@ double Median(std::vector<double> v) {
 
 }  // namespace
 
-Runner AddImproveCommand(CLI::App& app, const CommonOptions& common) {
+CommandAction AddImproveCommand(CLI::App& app, const CommonOptions& common) {
   auto o = std::make_shared<ImproveOptions>();
   app.add_option("--policy", o->policy,
                  "table to improve: paper, extended or a Q-value table file (not a deployable one)")

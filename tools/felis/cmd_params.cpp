@@ -6,7 +6,7 @@
 
 namespace felis::tools {
 
-Runner AddParamsCommand(CLI::App& app, const CommonOptions& common) {
+CommandAction AddParamsCommand(CLI::App& app, const CommonOptions& common) {
   auto check = std::make_shared<bool>(false);
   app.add_flag("--check", *check, "validate the --robot file and exit 0 if it is usable");
   return [&common, check]() {

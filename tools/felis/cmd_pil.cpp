@@ -310,7 +310,7 @@ std::vector<std::string> ConsoleLines(const std::string& path) {
 
 }  // namespace
 
-Runner AddPilCommand(CLI::App& app, const CommonOptions& common) {
+CommandAction AddPilCommand(CLI::App& app, const CommonOptions& common) {
   auto o = std::make_shared<PilOptions>();
   app.add_option("--image", o->image,
                  "the Cortex-M flight image (e.g. build/cortex-m4/bin/felis-fw.elf); it flies "

@@ -11,7 +11,7 @@
 
 namespace felis::tools {
 
-Runner AddPlanCommand(CLI::App& app, const CommonOptions& common) {
+CommandAction AddPlanCommand(CLI::App& app, const CommonOptions& common) {
   struct Options {
     double psi0_deg = 180, theta0_deg = 0;
     sim::PlanConfig cfg;

@@ -15,7 +15,7 @@
 
 namespace felis::tools {
 
-Runner AddPlantCommand(CLI::App& app, const CommonOptions& common) {
+CommandAction AddPlantCommand(CLI::App& app, const CommonOptions& common) {
   auto o = std::make_shared<PlantOptions>();
   auto drop = std::make_shared<DropOptions>();
   auto iface = std::make_shared<std::string>();

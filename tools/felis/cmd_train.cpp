@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "felis/sim/evaluation.hpp"
 #include "felis/sim/trainer.hpp"
+#include "felis/sim/state_spaces.hpp"
 #include "felis/sim/variation.hpp"
 #include "parse_int.hpp"
 #include "progress.hpp"
@@ -98,7 +99,7 @@ std::string BinCounts(const fw::StateSpace& space) {
 
 }  // namespace
 
-Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
+CommandAction AddTrainCommand(CLI::App& app, const CommonOptions& common) {
   auto o = std::make_shared<TrainOptions>();
   app.add_option("--mode", o->mode,
                  "paper: the seed paper's Sarsa (psi x theta " + BinCounts(fw::PaperStateSpace()) +
@@ -107,7 +108,7 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
                      BinCounts(sim::ExtendedStateSpace()) +
                      "), any roll and |pitch| <= 15 deg, sensor noise, 10 % robot randomization")
       ->capture_default_str()
-      ->check(CLI::IsMember({"paper", "extended"}));
+      ->check(CLI::IsMember(sim::StateSpaceNames()));
   app.add_option("--episodes", o->episodes, "episodes to train (default 5000)")
       ->check(CLI::Range(1, 10000000));
   app.add_option("--seed", o->seed, "training seed")->capture_default_str();
@@ -198,7 +199,7 @@ Runner AddTrainCommand(CLI::App& app, const CommonOptions& common) {
     const bool extended = mode == "extended";
     cfg.prior_action = ParsePriorAction(o->prior_action, params.ActionCount());
     const bool noise = o->noise == "auto" ? extended : o->noise == "on";
-    const fw::StateSpace space = extended ? sim::ExtendedStateSpace() : fw::PaperStateSpace();
+    const fw::StateSpace space = sim::StateSpaceByName(mode);
     sim::InitialSampler sampler = [](uint64_t) { return sim::PostureDeg{180.0, 0.0}; };
     if (extended) sampler = [](uint64_t seed) { return sim::RandomOrientation(seed); };
     auto make_params_sampler = [extended](bool with_noise) -> sim::ParamsSampler {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Subcommands of `felis`: each registers its options on the app and returns its runner.
+// Subcommands of `felis`: each registers its options on the app and returns its action.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -7,22 +7,23 @@
 
 namespace felis::tools {
 
-using Runner = std::function<int()>;
+// What a subcommand does once its options are parsed: returns the exit status.
+using CommandAction = std::function<int()>;
 
 // Options every physics command shares: the robot parameter file and overrides of it.
 struct CommonOptions {
   std::string robot_params_path;
 };
 
-Runner AddDropCommand(CLI::App& app, const CommonOptions& common);
-Runner AddParamsCommand(CLI::App& app, const CommonOptions& common);
-Runner AddTrainCommand(CLI::App& app, const CommonOptions& common);
-Runner AddImproveCommand(CLI::App& app, const CommonOptions& common);
-Runner AddEvalCommand(CLI::App& app, const CommonOptions& common);
-Runner AddDemoCommand(CLI::App& app, const CommonOptions& common);
-Runner AddPlanCommand(CLI::App& app, const CommonOptions& common);
-Runner AddPlantCommand(CLI::App& app, const CommonOptions& common);
-Runner AddExportCommand(CLI::App& app, const CommonOptions& common);
-Runner AddPilCommand(CLI::App& app, const CommonOptions& common);
+CommandAction AddDropCommand(CLI::App& app, const CommonOptions& common);
+CommandAction AddParamsCommand(CLI::App& app, const CommonOptions& common);
+CommandAction AddTrainCommand(CLI::App& app, const CommonOptions& common);
+CommandAction AddImproveCommand(CLI::App& app, const CommonOptions& common);
+CommandAction AddEvalCommand(CLI::App& app, const CommonOptions& common);
+CommandAction AddDemoCommand(CLI::App& app, const CommonOptions& common);
+CommandAction AddPlanCommand(CLI::App& app, const CommonOptions& common);
+CommandAction AddPlantCommand(CLI::App& app, const CommonOptions& common);
+CommandAction AddExportCommand(CLI::App& app, const CommonOptions& common);
+CommandAction AddPilCommand(CLI::App& app, const CommonOptions& common);
 
 }  // namespace felis::tools

@@ -64,7 +64,7 @@ class FlightRecorder {
     j_["tilt_deg"].push_back(Round(sim::TiltDeg(front, s.rear_to_world.toRotationMatrix()), 1e3));
     j_["joint1_deg"].push_back(Round(s.joint_rad[0] * kRadToDeg, 1e3));
     j_["joint2_deg"].push_back(Round(s.joint_rad[1] * kRadToDeg, 1e3));
-    j_["phase"].push_back(static_cast<int>(s.phase));
+    j_["phase"].push_back(static_cast<int>(s.stage));
   }
   void RecordFirmware(const sim::Plant& plant, const fw::TickOutputs& out) {
     for (int i = 0; i < fw::kNumServos; ++i) {

@@ -19,8 +19,8 @@ int main(int argc, char** argv) {
   app.add_option("--robot", common.robot_params_path, "robot parameter file (JSON)")
       ->capture_default_str();
 
-  std::map<CLI::App*, felis::tools::Runner> runners;
-  auto add = [&](CLI::App* sub, felis::tools::Runner run) { runners[sub] = std::move(run); };
+  std::map<CLI::App*, felis::tools::CommandAction> actions;
+  auto add = [&](CLI::App* sub, felis::tools::CommandAction run) { actions[sub] = std::move(run); };
   CLI::App* drop = app.add_subcommand("drop", "drop the robot once and print the landing");
   add(drop, felis::tools::AddDropCommand(*drop, common));
   CLI::App* train = app.add_subcommand("train", "learn a policy with Sarsa in the plant");
@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    for (auto& [sub, run] : runners) {
+    for (auto& [sub, run] : actions) {
       if (sub->parsed()) return run();
     }
   } catch (const std::exception& e) {

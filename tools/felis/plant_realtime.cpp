@@ -51,7 +51,7 @@ class RealTimePlant {
       max_late_ns = std::max(max_late_ns, late);
       if (late > step_ns) {
         ++late_steps;
-        if (plant_.phase() == sim::Phase::kHeld) ++late_held;
+        if (plant_.stage() == sim::DropStage::kHeld) ++late_held;
       }
       SendImu(k);
       if (o_.reply_rate_hz > 0 && k % static_cast<uint32_t>(1000 / o_.reply_rate_hz) == 0) {

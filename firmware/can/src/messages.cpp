@@ -113,12 +113,12 @@ Status Decode(const Frame& f, TelemetryStatus* out) {
   if (s != Status::kOk) {
     return s;
   }
-  if (f.data[2] >= kPhaseCount || (f.data[3] & ~kFaultKnownMask) != 0) {
+  if (f.data[2] >= kWirePhaseCount || (f.data[3] & ~kFaultKnownMask) != 0) {
     return Status::kOutOfRange;
   }
   if (out != nullptr) {
     out->seq = GetU16Le(&f.data[0]);
-    out->phase = static_cast<Phase>(f.data[2]);
+    out->phase = static_cast<WirePhase>(f.data[2]);
     out->fault_flags = f.data[3];
     out->time_ms = GetU32Le(&f.data[4]);
   }
@@ -231,13 +231,13 @@ Status Decode(const Frame& f, LockstepDone* out) {
   if (s != Status::kOk) {
     return s;
   }
-  if (f.data[5] >= kPhaseCount) {
+  if (f.data[5] >= kWirePhaseCount) {
     return Status::kOutOfRange;
   }
   if (out != nullptr) {
     out->step = GetU32Le(&f.data[0]);
     out->data_frames = f.data[4];
-    out->phase = static_cast<Phase>(f.data[5]);
+    out->phase = static_cast<WirePhase>(f.data[5]);
   }
   return Status::kOk;
 }

@@ -21,7 +21,7 @@ int16_t Top16(fw::BinaryAngle a) {
 
 int16_t MilliSat(fw::Q16 v) {
   const int64_t m = (int64_t{v.raw()} * 1000) >> 16;
-  return static_cast<int16_t>(m > INT16_MAX ? INT16_MAX : (m < INT16_MIN ? INT16_MIN : m));
+  return static_cast<int16_t>(fw::Clamp<int64_t>(m, INT16_MIN, INT16_MAX));
 }
 
 }  // namespace
@@ -278,7 +278,7 @@ void CanBoard::SendServoImpl(int index, const fw::ServoCommand& cmd) {
 }
 
 void CanBoard::PublishImpl(const fw::Telemetry& t) {
-  phase_ = static_cast<can::Phase>(static_cast<uint8_t>(t.phase) & 3U);
+  phase_ = ToWirePhase(t.phase);
   if (config_.telemetry_every_ticks != 0 && t.tick % config_.telemetry_every_ticks == 0) {
     PublishTelemetry(t);
   }

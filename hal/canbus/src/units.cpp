@@ -20,7 +20,7 @@ int32_t AngleToUrad(fw::BinaryAngle angle) {
 }
 
 fw::BinaryAngle UradToAngle(int32_t urad) {
-  const int32_t u = urad > kUradClamp ? kUradClamp : (urad < -kUradClamp ? -kUradClamp : urad);
+  const int32_t u = fw::Clamp(urad, -kUradClamp, kUradClamp);
   const int64_t bam = fw::RoundShiftRight(int64_t{u} * kBamPerUradQ24, 24);
   return fw::BinaryAngle::FromRaw(static_cast<uint32_t>(bam));  // modulo 2^32: wraps
 }

@@ -29,7 +29,7 @@ const Recorded& BulletFlight() {
     Recorded rec;
     bool first = true;
     rec.landing = RunOpenLoopDrop(DefaultRobotParams(), {}, kBendAndSweep, [&](const Plant& p) {
-      if (p.phase() != Phase::kFalling) return;
+      if (p.stage() != DropStage::kFalling) return;
       const PlantState s = p.state();
       if (first) rec.front0 = s.front_to_world;
       first = false;
@@ -46,10 +46,10 @@ void BulletSteps(benchmark::State& state) {
   auto plant = std::make_unique<Plant>(p, DropSetup{});
   int64_t steps = 0;
   for (auto _ : state) {
-    if (plant->phase() != Phase::kFalling) {  // skip the held phase and restart after landing
+    if (plant->stage() != DropStage::kFalling) {  // skip the held phase and restart after landing
       state.PauseTiming();
       plant = std::make_unique<Plant>(p, DropSetup{});
-      while (plant->phase() == Phase::kHeld) plant->StepImuPeriod();
+      while (plant->stage() == DropStage::kHeld) plant->StepImuPeriod();
       state.ResumeTiming();
     }
     plant->StepImuPeriod();

@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include "felis/sim/trainer.hpp"
+#include "felis/sim/state_spaces.hpp"
 #include "felis/sim/variation.hpp"
 
 namespace felis::sim {

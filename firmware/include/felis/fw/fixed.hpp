@@ -15,9 +15,16 @@ namespace felis::fw {
 inline constexpr int32_t kQMax = INT32_MAX;
 inline constexpr int32_t kQMin = INT32_MIN;
 
+// v limited to [lo, hi] (lo <= hi): the one clamp of the integer code (firmware, hal/canbus),
+// usable above it too. Integer compares only, so the same bits on every target.
+template <class T>
+constexpr T Clamp(T v, T lo, T hi) {
+  return v > hi ? hi : (v < lo ? lo : v);
+}
+
 // Clamp an int64 into int32 range.
 constexpr int32_t SatToI32(int64_t v) {
-  return v > kQMax ? kQMax : (v < kQMin ? kQMin : static_cast<int32_t>(v));
+  return static_cast<int32_t>(Clamp<int64_t>(v, kQMin, kQMax));
 }
 
 // v / 2^n rounded to nearest, ties away from zero; n in [0, 62]. Division-free and

@@ -25,12 +25,12 @@ inline constexpr int32_t kPdMaxOmegaQ16 = 1 << 26;
 constexpr Q16 PdCommand(const PdGains& g, BinaryAngle target, BinaryAngle angle, Q16 omega) {
   const int64_t err_ba = (target - angle).Signed();  // shortest way round, [-180, 180)
   int64_t w = omega.raw();
-  w = w > kPdMaxOmegaQ16 ? kPdMaxOmegaQ16 : (w < -kPdMaxOmegaQ16 ? -kPdMaxOmegaQ16 : w);
+  w = Clamp<int64_t>(w, -kPdMaxOmegaQ16, kPdMaxOmegaQ16);
   // |err| <= 2^31 and kp < 2^30 (Kp < 2600 /s); |w| <= 2^26 and kd < 2^36: no overflow.
   const int64_t acc_q48 = err_ba * g.kp_rad_s_per_ba_q48 - w * g.kd_q32;
   const int64_t u = RoundShiftRight(acc_q48, 32);
   const int64_t lim = g.limit_rad_s.raw();
-  return Q16::FromRaw(static_cast<int32_t>(u > lim ? lim : (u < -lim ? -lim : u)));
+  return Q16::FromRaw(static_cast<int32_t>(Clamp(u, -lim, lim)));
 }
 
 }  // namespace felis::fw

@@ -20,8 +20,10 @@
 
 namespace felis::sim {
 
-enum class Phase { kHeld, kFalling, kLanded };
-const char* PhaseName(Phase phase);
+// The stage of one drop in the plant (held still, falling, landed): the plant's own clock of
+// the experiment, not the controller's estimate of it (fw::Phase).
+enum class DropStage { kHeld, kFalling, kLanded };
+const char* DropStageName(DropStage stage);
 
 struct DropSetup {
   double psi0_deg = 180.0;
@@ -46,7 +48,7 @@ inline constexpr double kOnFeetMaxTiltDeg = 30.0;
 // Everything observable about the plant at one instant (for traces and tests).
 struct PlantState {
   double time_s;
-  Phase phase;
+  DropStage stage;
   Eigen::Quaterniond front_to_world, rear_to_world;  // geometric body frames
   Eigen::Vector3d front_omega_body_rad_s;            // front body rate, its own axes
   std::array<double, 2> joint_rad, joint_rad_s;
@@ -71,7 +73,7 @@ class Plant {
   ServoFeedback servo_feedback(int servo) const;
   double servo_command(int servo) const { return servos_[servo].command_rad_s(); }
   PlantState state() const;
-  Phase phase() const { return phase_; }
+  DropStage stage() const { return stage_; }
   double time_s() const { return time_s_; }
   double release_time_s() const { return params_.drop.hold_s; }
   bool done() const { return done_; }
@@ -112,7 +114,7 @@ class Plant {
   Eigen::Vector3d specific_force_m_s2_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d last_imu_velocity_m_s_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d angmom0_ = Eigen::Vector3d::Zero();
-  Phase phase_ = Phase::kHeld;
+  DropStage stage_ = DropStage::kHeld;
   double time_s_ = 0.0;
   double contact_time_s_ = 0.0;
   bool done_ = false;

@@ -28,9 +28,10 @@ Frame EncodeImuAccel(const ImuVector& v);
 Status DecodeImuGyro(const Frame& f, ImuVector* out);
 Status DecodeImuAccel(const Frame& f, ImuVector* out);
 
-// Firmware phase as sent in telemetry (matches the control loop's phases, docs/design.md, "The control loop").
-enum class Phase : uint8_t { kHeld = 0, kFalling = 1, kLanded = 2, kFault = 3 };
-inline constexpr uint8_t kPhaseCount = 4;
+// The firmware phase (fw::Phase) as telemetry and DONE carry it: the same four values, fixed
+// on the wire (dbc/felis.dbc); hal/canbus ToWirePhase() converts, and checks they agree.
+enum class WirePhase : uint8_t { kHeld = 0, kFalling = 1, kLanded = 2, kFault = 3 };
+inline constexpr uint8_t kWirePhaseCount = 4;
 
 // Fault flags (bit set = fault active). Bits above kFaultKnownMask are reserved and must be 0.
 inline constexpr uint8_t kFaultImuStale = 1U << 0;
@@ -44,7 +45,7 @@ inline constexpr uint8_t kFaultKnownMask = 0x3F;
 // 0x100, DLC 8: seq u16 | phase u8 | fault_flags u8 | time_ms u32.
 struct TelemetryStatus {
   uint16_t seq = 0;
-  Phase phase = Phase::kHeld;
+  WirePhase phase = WirePhase::kHeld;
   uint8_t fault_flags = 0;
   uint32_t time_ms = 0;
 };
@@ -97,7 +98,7 @@ struct LockstepSync {
 struct LockstepDone {
   uint32_t step = 0;
   uint8_t data_frames = 0;
-  Phase phase = Phase::kHeld;
+  WirePhase phase = WirePhase::kHeld;
 };
 enum class LockstepOp : uint8_t { kHello = 1, kStart = 2, kEnd = 3, kAbort = 4 };
 enum class LockstepMode : uint8_t { kLockstep = 0, kRealTime = 1 };

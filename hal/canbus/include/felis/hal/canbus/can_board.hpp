@@ -148,7 +148,7 @@ class CanBoard : public BoardBase<CanBoard> {
   uint32_t last_safe_us_ = 0;
   fw::ServoCommand last_cmd_[fw::kNumServos];
   uint16_t telemetry_seq_ = 0;
-  can::Phase phase_ = can::Phase::kHeld;
+  can::WirePhase phase_ = can::WirePhase::kHeld;
   // Lockstep state.
   uint32_t step_ = 0;
   bool sync_seen_ = false, end_seen_ = false;
