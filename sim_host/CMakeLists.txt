@@ -23,8 +23,12 @@ add_library(felis_sim STATIC
   src/rollout.cpp
   src/planner.cpp
   src/variation.cpp
+  src/state_spaces.cpp
   src/evaluation.cpp
   src/bus_model.cpp
+  src/bus_loop.cpp
+  src/device_bus.cpp
+  src/faults.cpp
   src/file_read.cpp
   src/work_pool.cpp
   src/result_pack.cpp)

@@ -5,7 +5,7 @@ namespace felis::sim {
 
 // A field added to these types must be packed below too; the sizes here make that a build
 // error rather than a value silently lost between processes.
-static_assert(sizeof(LandingReport) == 88 && sizeof(Flight) == 120 && sizeof(RolloutSample) == 32,
+static_assert(sizeof(LandingReport) == 88 && sizeof(Flight) == 192 && sizeof(RolloutSample) == 32,
               "a result type changed: update its Pack and Unpack");
 
 void Pack(const LandingReport& r, Packer* p) {
@@ -39,6 +39,7 @@ void Pack(const Flight& f, Packer* p) {
   p->PutVector(f.decisions);
   p->Put(f.final_phase);
   p->Put(f.released);
+  p->Put(f.bus);  // plain numbers (trivially copyable)
 }
 
 Flight UnpackFlight(Unpacker* u) {
@@ -47,6 +48,7 @@ Flight UnpackFlight(Unpacker* u) {
   f.decisions = u->GetVector<PolicyDecision>();
   f.final_phase = u->Get<fw::Phase>();
   f.released = u->Get<bool>();
+  f.bus = u->Get<BusFlightReport>();
   return f;
 }
 

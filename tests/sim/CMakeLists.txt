@@ -10,7 +10,9 @@ add_executable(test_sim
   test_symmetry.cpp
   test_rollout.cpp
   test_bus_model.cpp
-  test_work_pool.cpp)
+  test_work_pool.cpp
+  test_faults.cpp
+  test_bus_loop.cpp)
 target_link_libraries(test_sim PRIVATE felis_sim GTest::gtest_main felis_warnings)
 target_compile_definitions(test_sim PRIVATE FELIS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "sim")
@@ -23,6 +25,9 @@ add_test(NAME felis_input_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:fel
          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/input -DROBOT=${CMAKE_SOURCE_DIR}/config/robot.json
          -P ${CMAKE_CURRENT_SOURCE_DIR}/input_cli.cmake)
 set_tests_properties(felis_input_cli PROPERTIES LABELS "sim;cli" TIMEOUT 300)
+add_test(NAME felis_fault_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/fault_cli.cmake)
+set_tests_properties(felis_fault_cli PROPERTIES LABELS "sim;cli" TIMEOUT 300)
 
 # felis export: the deployable form (one action per state); errors, no partial files.
 add_test(NAME felis_export_cli COMMAND ${CMAKE_COMMAND} -DFELIS=$<TARGET_FILE:felis>

@@ -83,6 +83,9 @@ TEST(ResultPack, AFlightReadsBackBitForBit) {
   f.decisions = {{0.1, 77, 3}, {0.15, 1023, 24}};
   f.final_phase = fw::Phase::kLanded;
   f.released = true;
+  f.bus.over_bus = true;
+  f.bus.frames_lost = 17;
+  f.bus.controller_fault_s = 0.25;
   Packer p;
   Pack(f, &p);
   const std::string bytes = p.Take();
@@ -100,6 +103,9 @@ TEST(ResultPack, AFlightReadsBackBitForBit) {
   EXPECT_EQ(g.decisions[1].action, 24);
   EXPECT_EQ(g.final_phase, fw::Phase::kLanded);
   EXPECT_TRUE(g.released);
+  EXPECT_TRUE(g.bus.over_bus);
+  EXPECT_EQ(g.bus.frames_lost, 17u);
+  EXPECT_EQ(g.bus.controller_fault_s, 0.25);
 }
 
 TEST(ResultPack, TruncatedOrOverlongBytesAreRefused) {

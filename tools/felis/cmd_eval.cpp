@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "eval_bound.hpp"
+#include "fault_option.hpp"
 #include "felis/sim/evaluation.hpp"
 #include "felis/sim/file_read.hpp"
 #include "felis/sim/planner.hpp"
@@ -23,7 +24,7 @@ namespace felis::tools {
 namespace {
 
 struct EvalOptions {
-  std::string policy = "paper", initial = "grid", noise = "on";
+  std::string policy = "paper", initial = "grid", noise = "on", fault;
   uint64_t seed = 1;
   double randomize_pct = 0;
   int threads = 0;
@@ -50,7 +51,7 @@ std::vector<int> ActionsOf(const sim::Flight& flight) {
 
 }  // namespace
 
-Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
+CommandAction AddEvalCommand(CLI::App& app, const CommonOptions& common) {
   auto o = std::make_shared<EvalOptions>();
   app.add_option("--policy", o->policy, "paper, extended or a policy file")->capture_default_str();
   app.add_option("--initial", o->initial,
@@ -87,13 +88,18 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
   app.add_option("--checkpoint", o->checkpoint,
                  "with --bound: save each case's bound in FILE as it is found; the same command "
                  "run again skips the cases FILE holds (a FILE of other settings is refused)");
+  AddFaultOption(app, &o->fault);
   app.add_flag("--json", o->json, "print the cases and a summary as JSON");
   return [&common, o]() {
     if (!o->bound_seed_policies.empty() && !o->bound) {
       throw std::runtime_error("--bound-seed needs --bound");
     }
     if (!o->checkpoint.empty() && !o->bound) throw std::runtime_error("--checkpoint needs --bound");
-    const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
+    const sim::FaultSchedule faults = FaultOfOption(o->fault);
+    // Every case flies with the faults (its own seed draws the lost frames); the bound's
+    // open-loop search has no controller and no bus, so none apply to it.
+    sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
+    params.faults = faults;
     const sim::Policy policy = LoadPolicyFile(o->policy, params);
     std::vector<sim::Policy> seed_policies;  // loaded before any flying: a bad file fails fast
     for (const std::string& name : o->bound_seed_policies) {
@@ -160,6 +166,7 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
       if (o->bound) jcases.back()["bound_tilt_deg"] = bounds[i];
     }
     nlohmann::json summary = {{"n", cases.size()},
+                              {"fault", sim::FaultSpecText(faults)},
                               {"on_feet_rate", on_feet / static_cast<double>(cases.size())},
                               {"not_landed", not_landed},
                               {"median_tilt_deg", sim::Percentile(tilts, 0.5)},
@@ -172,6 +179,7 @@ Runner AddEvalCommand(CLI::App& app, const CommonOptions& common) {
       std::printf("%s\n", nlohmann::json({{"cases", jcases}, {"summary", summary}}).dump().c_str());
       return 0;
     }
+    if (faults.Any()) std::printf("fault %s\n", sim::FaultSpecText(faults).c_str());
     std::printf("policy %s\n%10s %10s | %9s %9s %9s %8s%s\n", policy.origin.c_str(), "psi0 deg",
                 "theta0 deg", "psi deg", "theta deg", "tilt deg", "on feet",
                 o->bound ? "  bound deg" : "");

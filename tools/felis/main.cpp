@@ -22,8 +22,8 @@ int RunFelis(int argc, char** argv) {
   app.add_option("--robot", common.robot_params_path, "robot parameter file (JSON)")
       ->capture_default_str();
 
-  std::map<CLI::App*, felis::tools::Runner> runners;
-  auto add = [&](CLI::App* sub, felis::tools::Runner run) { runners[sub] = std::move(run); };
+  std::map<CLI::App*, felis::tools::CommandAction> actions;
+  auto add = [&](CLI::App* sub, felis::tools::CommandAction run) { actions[sub] = std::move(run); };
   CLI::App* drop = app.add_subcommand("drop", "drop the robot once and print the landing");
   add(drop, felis::tools::AddDropCommand(*drop, common));
   CLI::App* train = app.add_subcommand("train", "learn a policy with Sarsa in the plant");
@@ -58,7 +58,7 @@ int RunFelis(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    for (auto& [sub, run] : runners) {
+    for (auto& [sub, run] : actions) {
       if (!sub->parsed()) continue;
       // These spread their work over mpirun's ranks; the others run as one process.
       const std::string name = sub->get_name();
