@@ -45,8 +45,8 @@ class MemoryBus final : public hal::canbus::FramePort {
 
 // Step k's device frames onto the bus (through the delay line with latency); returns how many
 // reach the controller at this step.
-uint8_t PutDeviceFrames(const StepFrames& frames, uint32_t k, DeviceDelayLine* line,
-                        MemoryBus* bus, BusFlightReport* report) {
+uint8_t PutDeviceFrames(const StepFrames& frames, uint32_t k, DeviceDelayLine* line, MemoryBus* bus,
+                        BusFlightReport* report) {
   for (const DeviceFrame& d : frames) {
     if (d.fate == FrameFate::kLost) ++report->frames_lost;
     if (d.fate == FrameFate::kSilenced) ++report->frames_silenced;

@@ -23,7 +23,8 @@ uint64_t SplitMix64(uint64_t x) {
 
 // A finite decimal number (no sign, no hex, no nan or inf) within [lo, hi].
 double Number(const std::string& item, const std::string& text, double lo, double hi) {
-  const bool decimal = !text.empty() && text.find_first_not_of("0123456789.eE+-") == std::string::npos &&
+  const bool decimal = !text.empty() &&
+                       text.find_first_not_of("0123456789.eE+-") == std::string::npos &&
                        (text[0] >= '0' && text[0] <= '9');
   char* end = nullptr;
   const double v = decimal ? std::strtod(text.c_str(), &end) : 0.0;
@@ -118,8 +119,7 @@ bool FrameLost(double loss, uint64_t seed, uint32_t can_id, uint64_t stream_inde
 FrameFate FateOf(const FaultSchedule& f, uint64_t seed, FaultDevice device, uint32_t can_id,
                  uint64_t stream_index, double t_s, double release_s) {
   if (f.Silenced(device, t_s, release_s)) return FrameFate::kSilenced;
-  return FrameLost(f.frame_loss, seed, can_id, stream_index) ? FrameFate::kLost
-                                                             : FrameFate::kSent;
+  return FrameLost(f.frame_loss, seed, can_id, stream_index) ? FrameFate::kLost : FrameFate::kSent;
 }
 
 uint32_t LatencyTicks(const FaultSchedule& f, uint32_t imu_period_us) {

@@ -292,7 +292,8 @@ void Plant::StepImuPeriod() {
       } else if (time_s_ - contact_time_s_ >= params_.drop.post_contact_s - 1e-12) {
         done_ = true;
       }
-      if (stage_ == DropStage::kFalling && time_s_ - params_.drop.hold_s > params_.drop.max_fall_s) {
+      if (stage_ == DropStage::kFalling &&
+          time_s_ - params_.drop.hold_s > params_.drop.max_fall_s) {
         done_ = true;  // never touched the ground: landed stays false
       }
     }

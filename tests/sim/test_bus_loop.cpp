@@ -43,8 +43,8 @@ class BusLoop : public ::testing::Test {
 };
 
 TEST_F(BusLoop, WithoutFaultsLandsAsTheDirectLoopBitForBit) {
-  for (const DropSetup& s : {DropSetup{180.0, 0.0, 1}, DropSetup{90.0, 10.0, 5},
-                             DropSetup{-135.0, -10.0, 9}}) {
+  for (const DropSetup& s :
+       {DropSetup{180.0, 0.0, 1}, DropSetup{90.0, 10.0, 5}, DropSetup{-135.0, -10.0, 9}}) {
     const Flight direct = FlyClosedLoop(nominal_, s, policy_);
     const Flight bus = FlyOverBus(nominal_, s, policy_);
     ASSERT_FALSE(direct.bus.over_bus);

@@ -10,8 +10,8 @@
 #include <set>
 
 #include "felis/sim/open_loop.hpp"
-#include "felis/sim/trainer.hpp"
 #include "felis/sim/state_spaces.hpp"
+#include "felis/sim/trainer.hpp"
 #include "felis/sim/variation.hpp"
 
 namespace felis::sim {

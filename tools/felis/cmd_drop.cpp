@@ -7,10 +7,10 @@
 
 #include "commands.hpp"
 #include "drop_options.hpp"
+#include "fault_option.hpp"
 #include "felis/sim/closed_loop.hpp"
 #include "felis/sim/open_loop.hpp"
 #include "felis/sim/trace.hpp"
-#include "fault_option.hpp"
 #include "parse_int.hpp"
 #include "policy_load.hpp"
 

@@ -5,11 +5,11 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "fault_option.hpp"
 #include "felis/sim/evaluation.hpp"
 #include "felis/sim/planner.hpp"
 #include "felis/sim/sarsa.hpp"
 #include "felis/sim/variation.hpp"
-#include "fault_option.hpp"
 #include "initial_conditions.hpp"
 #include "landing_json.hpp"
 #include "policy_load.hpp"

@@ -58,12 +58,10 @@ CommandAction AddPlantCommand(CLI::App& app, const CommonOptions& common) {
     nlohmann::json bus = r.bus;
     bus["cut_short"] = r.cut_short;
     const FaultFlags& ff = o->fault_flags;
-    bus["faults"] = {{"spec", sim::FaultSpecText(o->faults)},
-                     {"drop_fraction", o->faults.frame_loss},
-                     {"latency_ms", o->faults.latency_ms},
-                     {"silence_servo", ff.silence_servo},
-                     {"silence_imu", ff.silence_imu},
-                     {"silence_at_s", ff.silence_at_s}};
+    bus["faults"] = {
+        {"spec", sim::FaultSpecText(o->faults)}, {"drop_fraction", o->faults.frame_loss},
+        {"latency_ms", o->faults.latency_ms},    {"silence_servo", ff.silence_servo},
+        {"silence_imu", ff.silence_imu},         {"silence_at_s", ff.silence_at_s}};
     std::printf("%s\n", nlohmann::json{{"bus", bus}}.dump().c_str());
     return r.cut_short || r.landing.landed ? 0 : 2;
   };

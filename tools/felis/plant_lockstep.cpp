@@ -53,8 +53,7 @@ namespace {
 // Step k's device frames: the lost and silenced counted, the sent through the delay line;
 // returns how many went out at this step (what SYNC(k) announces).
 uint32_t SendStepFrames(const sim::Plant& plant, uint32_t k, const PlantOptions& o,
-                        const can::MotorConfig* motors, sim::DeviceDelayLine* line,
-                        PlantBus* bus) {
+                        const can::MotorConfig* motors, sim::DeviceDelayLine* line, PlantBus* bus) {
   for (const sim::DeviceFrame& d :
        sim::DeviceFramesOfStep(plant, k, motors, o.faults, o.fault_seed)) {
     if (d.fate == sim::FrameFate::kSent) {

@@ -101,8 +101,7 @@ class RealTimePlant {
     const can::Frame f = can::EncodeMitReply(
         motor, sim::ReplyFromPlant(motor, fb.angle_rad, fb.velocity_rad_s, 0.0), nullptr);
     const uint64_t index = reply_count_[j]++ * fw::kNumServos + static_cast<uint64_t>(j);
-    if (bus_->SendDevice(f, Fate(sim::ServoDevice(j), f, index)))
-      ++bus_->counters().replies;
+    if (bus_->SendDevice(f, Fate(sim::ServoDevice(j), f, index))) ++bus_->counters().replies;
   }
 
   // Receives and answers until `until_ns` (CLOCK_MONOTONIC), sending delayed frames when due.

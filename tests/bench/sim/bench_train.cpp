@@ -4,8 +4,8 @@
 // 8 episodes, so 2 threads can split it evenly. Wall time (real time) is what matters here.
 #include <benchmark/benchmark.h>
 
-#include "felis/sim/trainer.hpp"
 #include "felis/sim/state_spaces.hpp"
+#include "felis/sim/trainer.hpp"
 #include "felis/sim/variation.hpp"
 
 namespace felis::sim {

@@ -31,14 +31,14 @@ fw::ServoFeedback FromMitReply(const can::MitReply& reply, uint32_t timestamp_us
 // The controller's phase as telemetry and DONE frames carry it (the codec knows no firmware
 // types); the two enums hold the same values, which the asserts keep so.
 constexpr can::WirePhase ToWirePhase(fw::Phase phase) {
-  static_assert(static_cast<uint8_t>(fw::Phase::kHeld) == static_cast<uint8_t>(can::WirePhase::kHeld) &&
-                    static_cast<uint8_t>(fw::Phase::kFalling) ==
-                        static_cast<uint8_t>(can::WirePhase::kFalling) &&
-                    static_cast<uint8_t>(fw::Phase::kLanded) ==
-                        static_cast<uint8_t>(can::WirePhase::kLanded) &&
-                    static_cast<uint8_t>(fw::Phase::kFault) ==
-                        static_cast<uint8_t>(can::WirePhase::kFault),
-                "fw::Phase and can::WirePhase must agree value for value");
+  static_assert(
+      static_cast<uint8_t>(fw::Phase::kHeld) == static_cast<uint8_t>(can::WirePhase::kHeld) &&
+          static_cast<uint8_t>(fw::Phase::kFalling) ==
+              static_cast<uint8_t>(can::WirePhase::kFalling) &&
+          static_cast<uint8_t>(fw::Phase::kLanded) ==
+              static_cast<uint8_t>(can::WirePhase::kLanded) &&
+          static_cast<uint8_t>(fw::Phase::kFault) == static_cast<uint8_t>(can::WirePhase::kFault),
+      "fw::Phase and can::WirePhase must agree value for value");
   return static_cast<can::WirePhase>(static_cast<uint8_t>(phase) & 3U);
 }
 
