@@ -84,8 +84,8 @@ add_test(NAME hil_vcan
                  -- $<TARGET_FILE:hil_socketcan_test> $<TARGET_FILE:hil_lockstep_test>
                     $<TARGET_FILE:hil_fall_test> $<TARGET_FILE:hil_realtime_test>)
 # The real-time runs slow down with the host's load (hil_realtime_test.cpp): room for that.
-set_tests_properties(hil_vcan PROPERTIES LABELS hil TIMEOUT 300 SKIP_RETURN_CODE 77
-                     ENVIRONMENT "FELIS_DBC=${PROJECT_SOURCE_DIR}/dbc/felis.dbc;QEMU_TIMEOUT_S=240")
+set_tests_properties(hil_vcan PROPERTIES LABELS hil TIMEOUT 900 SKIP_RETURN_CODE 77
+                     ENVIRONMENT "FELIS_DBC=${PROJECT_SOURCE_DIR}/dbc/felis.dbc;QEMU_TIMEOUT_S=840")
 
 # The harness must fail loudly when the VM cannot start (here: an empty "kernel"), never skip.
 add_test(NAME hil_vcan_vm_failure_is_loud

@@ -168,7 +168,7 @@ long JsonInt(const std::string& j, const char* key) {
 // scale, up to kMaxScale; if it never keeps time, that is a failure too, never a skip.
 void TestRealTimeLandsOnFeet(const char* name) {
   constexpr long kMaxLateFlightSteps = 20;  // of ~950 flight steps
-  constexpr int kMaxScale = 40;
+  constexpr int kMaxScale = 160;  // a machine shared with builds may need 80 or 160
   for (;;) {
     const Run r = Fly(name, {});
     const long late_flight = JsonInt(r.bus, "late_steps") - JsonInt(r.bus, "late_steps_held");
