@@ -60,6 +60,13 @@ check(ext.available === hasExtended && (hasExtended || /not found/.test(ext.reas
       `extended policy ${hasExtended ? 'shown' : 'said to be absent'}`, JSON.stringify(ext.reason));
 const hasBounds = existsSync(path.join(args.policies, 'bounds.json'));
 check(data.table.bounds.available === hasBounds, `bounds ${hasBounds ? 'shown' : 'n/a'}`);
+const sphereFile = path.join(args.policies, 'sphere.json');
+const sphereCases = existsSync(sphereFile) ? JSON.parse(readFileSync(sphereFile, 'utf8')).cases : null;
+check(data.sphere.available === (sphereCases !== null) &&
+      (!sphereCases || (data.sphere.cases.length === sphereCases.length &&
+                        data.sphere.cases.every((c, i) => c.bound_tilt_deg === sphereCases[i].bound_tilt_deg &&
+                                                          c.tilt_deg === sphereCases[i].tilt_deg))),
+      `sphere maps ${sphereCases ? `hold the ${sphereCases.length} cases of sphere.json` : 'n/a'}`);
 const map = data.policy_maps.find((m) => m.name === 'paper');
 check(map.available && map.action.length === 32 * 32 && map.value.length === 32 * 32 &&
       map.action.every((a) => Number.isInteger(a) && a >= 0 && a < 25), 'paper policy map: 32 x 32 actions and values');
@@ -86,7 +93,7 @@ for (const [argv, text] of [[['demo', '--policy', path.join(args.out, 'missing.q
 const bare = path.join(args.out, 'report-without-npm');
 mkdirSync(bare, { recursive: true });
 const reportDir = path.resolve(path.dirname(new URL(import.meta.url).pathname), '../../tools/report');
-for (const f of ['report.html', 'report.css', 'plot.js', 'scene.js', 'maps.js', 'report.js']) {
+for (const f of ['report.html', 'report.css', 'plot.js', 'scene.js', 'maps.js', 'sphere.js', 'report.js']) {
   copyFileSync(path.join(reportDir, f), path.join(bare, f));
 }
 const r = spawnSync(args.felis, ['demo', '--out', outDir], { encoding: 'utf8', env: { ...process.env, FELIS_REPORT_DIR: bare } });
