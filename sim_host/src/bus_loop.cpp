@@ -13,40 +13,15 @@
 #include "felis/hal/runner.hpp"
 #include "felis/sim/bus_model.hpp"
 #include "felis/sim/device_bus.hpp"
+#include "felis/sim/memory_port.hpp"
 
 namespace felis::sim {
 namespace {
 
-// The controller's end of the in-memory bus: what the plant queued comes in, what the board
-// sends is kept for the plant. The board runs in lockstep, so its clock is the step count and
-// this port's clock only paces a wait (a wait for a frame that is not there advances it).
-class MemoryBus final : public hal::canbus::FramePort {
- public:
-  bool Send(const can::Frame& f) override {
-    to_plant.push_back(f);
-    return true;
-  }
-  bool Receive(can::Frame* f, uint32_t wait_us) override {
-    if (to_controller.empty()) {
-      now_us_ += wait_us;
-      return false;
-    }
-    *f = to_controller.front();
-    to_controller.pop_front();
-    return true;
-  }
-  uint32_t NowUs() override { return now_us_; }
-
-  std::deque<can::Frame> to_controller, to_plant;
-
- private:
-  uint32_t now_us_ = 0;
-};
-
 // Step k's device frames onto the bus (through the delay line with latency); returns how many
 // reach the controller at this step.
-uint8_t PutDeviceFrames(const StepFrames& frames, uint32_t k, DeviceDelayLine* line, MemoryBus* bus,
-                        BusFlightReport* report) {
+uint8_t PutDeviceFrames(const StepFrames& frames, uint32_t k, DeviceDelayLine* line,
+                        MemoryFramePort* bus, BusFlightReport* report) {
   for (const DeviceFrame& d : frames) {
     if (d.fate == FrameFate::kLost) ++report->frames_lost;
     if (d.fate == FrameFate::kSilenced) ++report->frames_silenced;
@@ -61,7 +36,7 @@ uint8_t PutDeviceFrames(const StepFrames& frames, uint32_t k, DeviceDelayLine* l
 
 // The board's frames of one tick at the plant: MIT commands drive the servos; returns false
 // if the tick did not end with DONE(k).
-bool ApplyControllerFrames(uint32_t k, MemoryBus* bus, can::Decoder* dec, Plant* plant) {
+bool ApplyControllerFrames(uint32_t k, MemoryFramePort* bus, can::Decoder* dec, Plant* plant) {
   bool done = false;
   can::Message m;
   for (; !bus->to_plant.empty(); bus->to_plant.pop_front()) {
@@ -85,7 +60,7 @@ Flight FlyOverBus(const RobotParams& params, const DropSetup& setup, const Polic
   if (err != fw::QTableError::kOk) {
     throw std::runtime_error(std::string("controller refused the table: ") + QTableErrorName(err));
   }
-  MemoryBus bus;
+  MemoryFramePort bus;
   hal::canbus::CanBoardConfig cfg;  // the defaults felis-fw and the images fly with
   cfg.lockstep = true;
   hal::canbus::CanBoard board;

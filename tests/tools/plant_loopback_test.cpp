@@ -12,35 +12,13 @@
 #include "felis/hal/canbus/can_board.hpp"
 #include "felis/hal/runner.hpp"
 #include "felis/sim/closed_loop.hpp"
+#include "felis/sim/memory_port.hpp"
 #include "felis/sim/policy_file.hpp"
 #include "plant_link.hpp"
 #include "plant_run.hpp"
 
 namespace felis::tools {
 namespace {
-
-// The controller's end: frames the plant sends queue at the board; each SYNC runs one tick.
-class BoardPort final : public hal::canbus::FramePort {
- public:
-  bool Send(const can::Frame& f) override {
-    out.push_back(f);
-    return true;
-  }
-  bool Receive(can::Frame* f, uint32_t wait_us) override {
-    if (in.empty()) {
-      now_us_ += wait_us;
-      return false;
-    }
-    *f = in.front();
-    in.pop_front();
-    return true;
-  }
-  uint32_t NowUs() override { return now_us_; }
-  std::deque<can::Frame> in, out;
-
- private:
-  uint32_t now_us_ = 0;
-};
 
 class FirmwareLink final : public PlantLink {
  public:
@@ -54,7 +32,7 @@ class FirmwareLink final : public PlantLink {
     board_.SendHello(1);
   }
   bool Send(const can::Frame& f) override {
-    port_.in.push_back(f);
+    port_.to_controller.push_back(f);
     if (f.id == can::kLockstepSyncId &&
         board_.BeginTick(can::kLockstepStepTimeoutMs) == hal::canbus::TickStart::kReady) {
       runner_.Tick();
@@ -63,9 +41,9 @@ class FirmwareLink final : public PlantLink {
     return true;
   }
   bool Receive(can::Frame* f, int64_t* rx_realtime_ns, int64_t) override {
-    if (port_.out.empty()) return false;
-    *f = port_.out.front();
-    port_.out.pop_front();
+    if (port_.to_plant.empty()) return false;
+    *f = port_.to_plant.front();
+    port_.to_plant.pop_front();
     *rx_realtime_ns = 0;
     return true;
   }
@@ -73,7 +51,7 @@ class FirmwareLink final : public PlantLink {
   void Report(nlohmann::json*) const override {}
 
  private:
-  BoardPort port_;
+  sim::MemoryFramePort port_;  // the controller's end: each SYNC runs one tick
   hal::canbus::CanBoard board_;
   fw::Controller controller_;
   hal::Runner<hal::canbus::CanBoard> runner_;
