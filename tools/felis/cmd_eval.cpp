@@ -106,7 +106,7 @@ CommandAction AddEvalCommand(CLI::App& app, const CommonOptions& common) {
       seed_policies.push_back(LoadPolicyFile(name, params));
     }
     const std::vector<sim::PostureDeg> cases = InitialConditions(o->initial, o->seed);
-    const auto pool = MakeWorkPool(ThreadsOrAllCores(o->threads));
+    const auto pool = MakeWorkPool(o->threads);
     const auto started = std::chrono::steady_clock::now();
     // Every policy flies the same cases in the same robots (same case seeds).
     auto fly = [&](const sim::Policy& p, const std::string& label) {

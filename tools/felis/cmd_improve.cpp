@@ -178,7 +178,7 @@ CommandAction AddImproveCommand(CLI::App& app, const CommonOptions& common) {
     }
     if (o->resume_dir.empty()) PrepareNewRunDirectory(dir, o->force);
     EnsureDirectory(dir);
-    const auto pool = MakeWorkPool(ThreadsOrAllCores(o->threads));
+    const auto pool = MakeWorkPool(o->threads);
     InstallStopSignals();
     auto stop = [&]() {  // the checkpoint of the last whole round
       SaveImproveCheckpoint(dir, meta, improver);

@@ -40,7 +40,7 @@ CommandAction AddPlanCommand(CLI::App& app, const CommonOptions& common) {
   app.add_flag("--json", o->json, "print the result as JSON");
   return [&common, o]() {
     const sim::RobotParams params = sim::LoadRobotParams(common.robot_params_path);
-    const auto pool = MakeWorkPool(ThreadsOrAllCores(o->threads));
+    const auto pool = MakeWorkPool(o->threads);
     const auto started = std::chrono::steady_clock::now();
     std::unique_ptr<Progress> progress;  // created once the search knows its size
     const sim::PlanResult r = sim::PlanDrop(

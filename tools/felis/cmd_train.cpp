@@ -231,7 +231,7 @@ CommandAction AddTrainCommand(CLI::App& app, const CommonOptions& common) {
     }
     if (!resuming) PrepareNewRunDirectory(dir, o->force);
     EnsureDirectory(dir);
-    const auto pool = MakeWorkPool(ThreadsOrAllCores(o->threads));
+    const auto pool = MakeWorkPool(o->threads);
     InstallStopSignals();
     const CheckpointMeta meta{mode, trainer.config(), run_noise, 0};
     auto save = [&]() {

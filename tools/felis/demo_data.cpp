@@ -165,44 +165,40 @@ json BuildGridJson(const sim::RobotParams& params, const sim::Policy& policy,
   return out;
 }
 
-json LoadBoundsJson(const std::string& path) {
+namespace {
+
+// A results file's "cases" with only `keys` kept: {"available", "origin", "cases"}, or
+// {"available": false, "reason"} when the file is missing, not `what`, or a case lacks a key.
+json LoadCasesJson(const std::string& path, const std::string& what,
+                   const std::vector<std::string>& keys) {
   std::ifstream in(path);
   if (!in) return {{"available", false}, {"reason", path + " not found"}};
   json doc = json::parse(in, nullptr, /*allow_exceptions=*/false);
   if (doc.is_discarded() || !doc.contains("cases") || !doc["cases"].is_array()) {
-    return {{"available", false}, {"reason", path + ": not a bound table"}};
+    return {{"available", false}, {"reason", path + ": not " + what}};
   }
   json cases = json::array();
   for (const json& c : doc["cases"]) {
-    if (c.contains("psi0_deg") && c.contains("theta0_deg") && c.contains("bound_tilt_deg")) {
-      cases.push_back({{"psi0_deg", c["psi0_deg"]},
-                       {"theta0_deg", c["theta0_deg"]},
-                       {"bound_tilt_deg", c["bound_tilt_deg"]}});
+    json kept = json::object();
+    for (const std::string& k : keys) {
+      if (!c.contains(k)) return {{"available", false}, {"reason", path + ": a case without " + k}};
+      kept[k] = c[k];
     }
+    cases.push_back(kept);
   }
   return {{"available", true}, {"origin", path}, {"cases", cases}};
 }
 
+}  // namespace
+
+json LoadBoundsJson(const std::string& path) {
+  return LoadCasesJson(path, "a bound table", {"psi0_deg", "theta0_deg", "bound_tilt_deg"});
+}
+
 json LoadSphereJson(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return {{"available", false}, {"reason", path + " not found"}};
-  json doc = json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (doc.is_discarded() || !doc.contains("cases") || !doc["cases"].is_array()) {
-    return {{"available", false}, {"reason", path + ": not felis eval --bound --json output"}};
-  }
-  json cases = json::array();
-  for (const json& c : doc["cases"]) {
-    if (!c.contains("bound_tilt_deg")) {
-      return {{"available", false}, {"reason", path + ": a case without bound_tilt_deg"}};
-    }
-    cases.push_back({{"psi0_deg", c["psi0_deg"]},
-                     {"theta0_deg", c["theta0_deg"]},
-                     {"tilt_deg", c["tilt_deg"]},
-                     {"landed", c["landed"]},
-                     {"on_feet", c["on_feet"]},
-                     {"bound_tilt_deg", c["bound_tilt_deg"]}});
-  }
-  return {{"available", true}, {"origin", path}, {"cases", cases}};
+  return LoadCasesJson(
+      path, "felis eval --bound --json output",
+      {"psi0_deg", "theta0_deg", "tilt_deg", "landed", "on_feet", "bound_tilt_deg"});
 }
 
 json LoadLearningJson(const std::string& csv_path, const std::string& name) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "mpi_pool.hpp"
+#include "run_control.hpp"
 
 namespace felis::tools {
 namespace {
@@ -79,8 +80,9 @@ bool IsLeaderRank() {
 }
 
 std::unique_ptr<sim::WorkPool> MakeWorkPool(int threads) {
-  if (g_mpi) return MakeMpiPool(threads);
-  return std::make_unique<sim::ThreadPool>(threads);
+  const int n = ThreadsOrAllCores(threads);
+  if (g_mpi) return MakeMpiPool(n);
+  return std::make_unique<sim::ThreadPool>(n);
 }
 
 void RequireSingleRank(const std::string& command) {

@@ -31,7 +31,8 @@ int RankIndex();  // 0 without mpirun
 int RankCount();  // 1 without mpirun
 bool IsLeaderRank();
 
-// A pool over every rank, `threads` threads each (a ThreadPool without mpirun).
+// A pool over every rank with `threads` threads each, every core when 0 (ThreadsOrAllCores);
+// a ThreadPool without mpirun.
 std::unique_ptr<sim::WorkPool> MakeWorkPool(int threads);
 // Throws when more than one rank runs a command that does not spread its work.
 void RequireSingleRank(const std::string& command);
